@@ -1,0 +1,111 @@
+# granular -- build, test, install.
+#
+#   make                 build the library and every program into build/
+#   make check           build and run the whole test suite (TAP, via prove)
+#   make check SANITIZE=address,undefined   the same under sanitizers (build-san/)
+#   make demo            run the main pipeline on a small default scene
+#   make bench           speed measurements (not assertions), machine noted
+#   make install PREFIX=/usr/local   programs, libgframe, header, pkg-config, man pages
+#   make clean
+
+CC ?= cc
+PREFIX ?= /usr/local
+CFLAGS ?= -O2 -g
+SANITIZE ?=
+WARN := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+DEFS := -std=c11 -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64
+LIBS := -lgsl -lgslcblas -lz -lm
+
+ifneq ($(SANITIZE),)
+O := build-san
+CFLAGS += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
+LDFLAGS += -fsanitize=$(SANITIZE)
+else
+O := build
+endif
+
+ALL_CFLAGS := $(DEFS) $(WARN) $(CFLAGS) -Ilib
+BIN := $(O)/bin
+
+TOOLS := $(basename $(notdir $(wildcard tools/*.c)))
+GF_SRC := $(wildcard lib/gf_*.c)
+GT_SRC := $(wildcard lib/gt_*.c)
+TEST_SRC := $(wildcard tests/*.c)
+BENCH_SRC := $(wildcard bench/*.c)
+
+GF_OBJ := $(GF_SRC:lib/%.c=$(O)/lib/%.o)
+GT_OBJ := $(GT_SRC:lib/%.c=$(O)/lib/%.o)
+PROGS := $(TOOLS:%=$(BIN)/%)
+TESTS := $(TEST_SRC:tests/%.c=$(O)/tests/%.t)
+BENCHES := $(BENCH_SRC:bench/%.c=$(O)/bench/%)
+
+.PHONY: all check check-long demo bench install uninstall clean deps checkman
+all: $(O)/deps.ok $(O)/libgframe.a $(PROGS)
+
+# Headers we need and where they come from: install them when we can.
+$(O)/deps.ok:
+	@mkdir -p $(O)
+	@sh mk/deps.sh "$(CC)"
+	@touch $@
+
+$(O)/lib/%.o: lib/%.c lib/gframe.h lib/gf_internal.h lib/gtool.h | $(O)/deps.ok
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(O)/libgframe.a: $(GF_OBJ)
+	$(AR) rcs $@ $^
+
+$(O)/libgtool.a: $(GT_OBJ)
+	$(AR) rcs $@ $^
+
+$(O)/tools/%.o: tools/%.c lib/gframe.h lib/gtool.h $(wildcard tools/*.h) | $(O)/deps.ok
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itools -c -o $@ $<
+
+$(BIN)/%: $(O)/tools/%.o $(O)/libgtool.a $(O)/libgframe.a
+	@mkdir -p $(BIN)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LIBS)
+
+$(O)/tests/%.t: tests/%.c tests/tap.h $(O)/libgtool.a $(O)/libgframe.a | $(O)/deps.ok
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(O)/libgtool.a $(O)/libgframe.a $(LIBS)
+
+$(O)/bench/%: bench/%.c $(O)/libgtool.a $(O)/libgframe.a | $(O)/deps.ok
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(O)/libgtool.a $(O)/libgframe.a $(LIBS)
+
+check: all $(TESTS)
+	@command -v prove >/dev/null || { echo "make: prove (Debian package perl) is needed to run the tests" >&2; exit 1; }
+	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f $(TESTS) tests/*.sh
+
+check-long: check
+	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f tests/long/*.sh
+
+checkman: all
+	@sh mk/checkman.sh $(BIN) $(TOOLS)
+
+demo: all
+	@sh mk/demo.sh $(BIN)
+
+bench: all $(BENCHES)
+	@sh bench/run.sh $(BIN) $(O)/bench
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include \
+	  $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man3 $(DESTDIR)$(PREFIX)/share/man/man5
+	install -m 755 $(PROGS) $(DESTDIR)$(PREFIX)/bin
+	install -m 644 $(O)/libgframe.a $(DESTDIR)$(PREFIX)/lib
+	install -m 644 lib/gframe.h $(DESTDIR)$(PREFIX)/include
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/.*GF_LIB_VERSION "\(.*\)"/\1/p' lib/gframe.h)|' \
+	  lib/gframe.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/gframe.pc
+	install -m 644 man/man1/*.1 $(DESTDIR)$(PREFIX)/share/man/man1
+	install -m 644 man/man3/*.3 $(DESTDIR)$(PREFIX)/share/man/man3
+	install -m 644 man/man5/*.5 $(DESTDIR)$(PREFIX)/share/man/man5
+
+uninstall:
+	rm -f $(TOOLS:%=$(DESTDIR)$(PREFIX)/bin/%) $(DESTDIR)$(PREFIX)/lib/libgframe.a \
+	  $(DESTDIR)$(PREFIX)/include/gframe.h $(DESTDIR)$(PREFIX)/lib/pkgconfig/gframe.pc
+	cd man && for f in */*.[135]; do rm -f $(DESTDIR)$(PREFIX)/share/man/$$f; done
+
+clean:
+	rm -rf build build-san

@@ -1,0 +1,275 @@
+/* gf_codec.c -- how field values become bytes and back.
+ *
+ * Three encodings (gframe(5)):
+ *  f64    the IEEE bits of each double, lossless;
+ *  f32    the IEEE bits of each value rounded to float;
+ *  quant  q = round(v / quantum) as an integer, optionally the difference from
+ *         the previous frame's q (positions change little between frames),
+ *         zigzag-mapped to unsigned and stored in the fewest bytes that hold
+ *         the block's largest value.
+ * In every encoding values are ordered by component (all x, then all y, then
+ * all z: each has its own range) and byte-shuffled (plane k holds byte k of
+ * every value, as HDF5's shuffle filter does) so that deflate sees the slowly
+ * varying high bytes together.  That, not cleverness in deflate, is where the
+ * compression comes from.
+ */
+#include <math.h>
+#include <zlib.h>
+
+#include "gf_internal.h"
+
+int gf_i_buf_reserve(gf_i_buf *b, size_t cap)
+{
+    if (cap <= b->cap) return GF_OK;
+    size_t c = b->cap ? b->cap : 4096;
+    while (c < cap) {
+        if (c > SIZE_MAX / 2) return GF_ENOMEM;
+        c *= 2;
+    }
+    unsigned char *p = realloc(b->data, c);
+    if (!p) return GF_ENOMEM;
+    b->data = p;
+    b->cap = c;
+    return GF_OK;
+}
+
+int gf_i_buf_append(gf_i_buf *b, const void *p, size_t n)
+{
+    if (n > SIZE_MAX - b->len) return GF_ENOMEM;
+    int rc = gf_i_buf_reserve(b, b->len + n);
+    if (rc) return rc;
+    if (n) memcpy(b->data + b->len, p, n);
+    b->len += n;
+    return GF_OK;
+}
+
+void gf_i_buf_free(gf_i_buf *b)
+{
+    free(b->data);
+    b->data = NULL;
+    b->len = b->cap = 0;
+}
+
+uint32_t gf_i_crc(uint32_t crc, const void *p, size_t n)
+{
+    const unsigned char *c = p;
+    /* zlib's crc32 takes a uInt length: feed large buffers in pieces */
+    while (n > 0) {
+        uInt k = n > (1u << 30) ? (1u << 30) : (uInt)n;
+        crc = (uint32_t)crc32(crc, c, k);
+        c += k;
+        n -= k;
+    }
+    return crc;
+}
+
+int gf_i_deflate(gf_i_buf *dst, const void *src, size_t len, int level)
+{
+    z_stream z;
+    memset(&z, 0, sizeof z);
+    if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+        return GF_EZLIB;
+    uLong bound = deflateBound(&z, (uLong)len);
+    int rc = gf_i_buf_reserve(dst, dst->len + bound);
+    if (rc) {
+        deflateEnd(&z);
+        return rc;
+    }
+    z.next_in = (Bytef *)src;
+    z.avail_in = (uInt)len;
+    z.next_out = dst->data + dst->len;
+    z.avail_out = (uInt)bound;
+    int zr = deflate(&z, Z_FINISH);
+    size_t out = bound - z.avail_out;
+    deflateEnd(&z);
+    if (zr != Z_STREAM_END) return GF_EZLIB;
+    dst->len += out;
+    return GF_OK;
+}
+
+int gf_i_inflate(void *out, size_t raw_len, const void *src, size_t comp_len)
+{
+    z_stream z;
+    memset(&z, 0, sizeof z);
+    if (inflateInit2(&z, -15) != Z_OK) return GF_EZLIB;
+    z.next_in = (Bytef *)src;
+    z.avail_in = (uInt)comp_len;
+    z.next_out = out;
+    z.avail_out = (uInt)raw_len;
+    int zr = inflate(&z, Z_FINISH);
+    size_t got = raw_len - z.avail_out;
+    int left_in = z.avail_in != 0;
+    inflateEnd(&z);
+    if (zr != Z_STREAM_END || got != raw_len || left_in) return GF_EFORMAT;
+    return GF_OK;
+}
+
+void gf_i_shuffle(unsigned char *dst, const unsigned char *src, size_t m, unsigned w)
+{
+    for (unsigned k = 0; k < w; k++) {
+        unsigned char *plane = dst + (size_t)k * m;
+        for (size_t i = 0; i < m; i++) plane[i] = src[i * w + k];
+    }
+}
+
+void gf_i_unshuffle(unsigned char *dst, const unsigned char *src, size_t m, unsigned w)
+{
+    for (unsigned k = 0; k < w; k++) {
+        const unsigned char *plane = src + (size_t)k * m;
+        for (size_t i = 0; i < m; i++) dst[i * w + k] = plane[i];
+    }
+}
+
+size_t gf_i_body_len(int encoding, unsigned width, uint32_t n)
+{
+    size_t m = (size_t)n * 3;
+    switch (encoding) {
+    case GF_ENC_F64: return m * 8;
+    case GF_ENC_F32: return m * 4;
+    case GF_ENC_QUANT: return m * width;
+    }
+    return 0;
+}
+
+/* Component-major index of particle i, component c. */
+#define CM(i, c, n) ((size_t)(c) * (n) + (i))
+
+static uint64_t zigzag(int64_t d) { return ((uint64_t)d << 1) ^ (uint64_t)(d >> 63); }
+static int64_t unzigzag(uint64_t u) { return (int64_t)(u >> 1) ^ -(int64_t)(u & 1); }
+
+/* Largest |v / quantum| we accept: beyond 2^52 the integer can no longer be
+ * represented exactly as a double and rounding would no longer be bounded by
+ * quantum / 2. */
+#define GF_QUANT_LIMIT 4503599627370496.0 /* 2^52 */
+
+int gf_i_encode(int encoding, double quantum, const double *v, uint32_t n,
+                const int64_t *prev, int64_t *cur, gf_i_buf *body, unsigned *width)
+{
+    size_t m = (size_t)n * 3;
+    unsigned w = 8;
+    if (encoding == GF_ENC_F32) w = 4;
+    if (encoding == GF_ENC_QUANT) {
+        if (!(quantum > 0) || !isfinite(quantum)) return GF_EINVAL;
+        uint64_t maxz = 0;
+        for (uint32_t i = 0; i < n; i++)
+            for (int c = 0; c < 3; c++) {
+                double s = v[3 * (size_t)i + c] / quantum;
+                if (!(fabs(s) < GF_QUANT_LIMIT)) return GF_ERANGE; /* also NaN */
+                int64_t q = llround(s);
+                cur[CM(i, c, n)] = q;
+                uint64_t z = zigzag(prev ? q - prev[CM(i, c, n)] : q);
+                if (z > maxz) maxz = z;
+            }
+        w = 1;
+        while (w < 8 && (maxz >> (8 * w)) != 0) w++;
+    } else if (encoding != GF_ENC_F64 && encoding != GF_ENC_F32) {
+        return GF_EINVAL;
+    }
+    /* Stage the little-endian values contiguously, then shuffle into body. */
+    size_t need = m * w;
+    unsigned char *stage = malloc(need ? need : 1);
+    if (!stage) return GF_ENOMEM;
+    for (uint32_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            size_t j = CM(i, c, n);
+            unsigned char *p = stage + j * w;
+            double x = v[3 * (size_t)i + c];
+            if (encoding == GF_ENC_F64) {
+                uint64_t u;
+                memcpy(&u, &x, 8);
+                gf_i_put64(p, u);
+            } else if (encoding == GF_ENC_F32) {
+                float f = (float)x;
+                uint32_t u;
+                memcpy(&u, &f, 4);
+                gf_i_put32(p, u);
+            } else {
+                int64_t q = cur[j];
+                uint64_t z = zigzag(prev ? q - prev[j] : q);
+                for (unsigned k = 0; k < w; k++) p[k] = (unsigned char)(z >> (8 * k));
+            }
+        }
+    body->len = 0;
+    int rc = gf_i_buf_reserve(body, need);
+    if (!rc) {
+        gf_i_shuffle(body->data, stage, m, w);
+        body->len = need;
+    }
+    free(stage);
+    *width = w;
+    return rc;
+}
+
+int gf_i_decode(int encoding, double quantum, unsigned width, int delta,
+                const unsigned char *body, size_t body_len, uint32_t n,
+                const int64_t *prev, int64_t *cur, double *v)
+{
+    size_t m = (size_t)n * 3;
+    unsigned w = encoding == GF_ENC_F64 ? 8 : encoding == GF_ENC_F32 ? 4 : width;
+    if (encoding < 0 || encoding >= GF_NENCODINGS || w < 1 || w > 8) return GF_EFORMAT;
+    if (encoding == GF_ENC_QUANT && (!(quantum > 0) || !isfinite(quantum))) return GF_EFORMAT;
+    if (encoding != GF_ENC_QUANT && delta) return GF_EFORMAT;
+    if (body_len != m * w) return GF_EFORMAT;
+    if (delta && !prev) return GF_ESTATE;
+    /* Unshuffle one plane at a time straight into the value accumulators: the
+     * fast path for the common widths keeps this pass cheap next to inflate. */
+    if (encoding == GF_ENC_F64 || encoding == GF_ENC_F32) {
+        for (uint32_t i = 0; i < n; i++)
+            for (int c = 0; c < 3; c++) {
+                size_t j = CM(i, c, n);
+                uint64_t u = 0;
+                for (unsigned k = 0; k < w; k++) u |= (uint64_t)body[(size_t)k * m + j] << (8 * k);
+                double x;
+                if (w == 8) {
+                    memcpy(&x, &u, 8);
+                } else {
+                    uint32_t u32 = (uint32_t)u;
+                    float f;
+                    memcpy(&f, &u32, 4);
+                    x = f;
+                }
+                v[3 * (size_t)i + c] = x;
+            }
+        return GF_OK;
+    }
+    for (uint32_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            size_t j = CM(i, c, n);
+            uint64_t z = 0;
+            for (unsigned k = 0; k < w; k++) z |= (uint64_t)body[(size_t)k * m + j] << (8 * k);
+            int64_t q = unzigzag(z);
+            if (delta) q = (int64_t)((uint64_t)q + (uint64_t)prev[j]); /* wraps, never UB */
+            cur[j] = q;
+            v[3 * (size_t)i + c] = (double)q * quantum;
+        }
+    return GF_OK;
+}
+
+void gf_i_rechdr_put(unsigned char *h, uint32_t type, uint64_t len, uint32_t crc)
+{
+    gf_i_put32(h, type);
+    gf_i_put32(h + 4, 0);
+    gf_i_put64(h + 8, len);
+    gf_i_put32(h + 16, crc);
+    gf_i_put32(h + 20, gf_i_crc(0, h, 20));
+}
+
+int gf_i_rechdr_get(const unsigned char *h, uint32_t *type, uint64_t *len, uint32_t *crc)
+{
+    if (gf_i_get32(h + 20) != gf_i_crc(0, h, 20)) return GF_ECRC;
+    *type = gf_i_get32(h);
+    *len = gf_i_get64(h + 8);
+    *crc = gf_i_get32(h + 16);
+    if (*len > GF_MAX_RECORD) return GF_ELIMIT;
+    return GF_OK;
+}
+
+int gf_i_known_type(uint32_t type)
+{
+    switch (type) {
+    case GF_REC_SCENE: case GF_REC_SUBSTRATE: case GF_REC_FRAME:
+    case GF_REC_CHECKPOINT: case GF_REC_INDEX: case GF_REC_END:
+        return 1;
+    }
+    return 0;
+}

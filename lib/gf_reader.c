@@ -1,0 +1,866 @@
+/* gf_reader.c -- reading frame streams, one file or several as one trajectory.
+ *
+ * Bytes are never trusted: every header CRC is checked before its length is
+ * believed, payloads are read in bounded pieces so a header that claims
+ * gigabytes costs only what the input really holds, and every count is checked
+ * against what the payload can contain before anything is allocated for it.
+ * Errors are sticky and carry the file, record index and byte offset.
+ *
+ * Seeking uses the index the writer leaves before the end record; when it is
+ * missing or does not match the file (a stale index after the file was
+ * changed), one is rebuilt by walking record headers, which reads 48 bytes per
+ * record instead of inflating anything.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "gf_internal.h"
+
+typedef struct {
+    uint64_t offset;
+    double time;
+    uint64_t step;
+    uint32_t flags;
+    uint32_t record;
+} index_entry;
+
+struct gf_reader {
+    char **paths;
+    size_t npaths, cur;     /* files, and which one is open */
+    FILE *fp;
+    int own;                /* we opened fp's descriptor */
+    int seekable;
+    const char *name;
+
+    unsigned major, minor;
+    uint64_t offset;        /* byte offset of the next record in this file */
+    uint64_t record;        /* index of the next record in this file */
+    uint64_t rec_offset;    /* start of the record being read */
+    uint64_t rec_record;
+    uint64_t file_frames, file_checkpoints;
+    uint32_t stream_crc;    /* CRC32 of every byte of this file read so far */
+    int crc_valid;          /* cleared by a seek: we skipped bytes */
+    int file_ended;
+
+    int err;
+    const char *err_name;
+    uint64_t err_record, err_offset;
+    char detail[256];
+
+    gf_scene *scene;        /* of the first file */
+    double *substrate;
+    uint32_t nsub;
+    uint32_t sub_crc;       /* CRC of the substrate payload, to compare files */
+
+    unsigned want;
+    gf_i_buf payload, body;
+    double *data[GF_NFIELDS];
+    int64_t *q[2][GF_NFIELDS];
+    int has_prev[GF_NFIELDS];
+    double prev_quantum[GF_NFIELDS];
+    uint32_t n;
+    int have_n;
+    double last_time;
+    int have_time;
+    double file_first_time; /* first frame time of the current file */
+    double prev_file_last_time;
+    int prev_file_has_time;
+
+    int held;               /* a record read ahead at open, not yet handled */
+    uint32_t held_type;
+    uint32_t held_crc_before;
+    int pending;            /* a frame decoded by seek, not yet returned */
+    gf_frame pending_frame;
+
+    index_entry *index;
+    size_t nindex;
+    int index_file;         /* which file the index belongs to, -1 none */
+
+    gf_i_buf ckpt;          /* decoded checkpoint items */
+    gf_reader_stats stats;
+};
+
+static int set_err(gf_reader *r, int rc, const char *fmt, const char *arg)
+{
+    if (rc >= 0 || r->err) return r->err ? r->err : rc;
+    r->err = rc;
+    r->err_name = r->name;
+    r->err_record = r->rec_record;
+    r->err_offset = r->rec_offset;
+    if (fmt) snprintf(r->detail, sizeof r->detail, fmt, arg ? arg : "");
+    return rc;
+}
+
+/* Read exactly n bytes or say why not: GF_OK, GF_ETRUNC (short), GF_ESYS. */
+static int read_exact(gf_reader *r, void *p, size_t n, size_t *got)
+{
+    size_t k = fread(p, 1, n, r->fp);
+    if (got) *got = k;
+    if (k == n) return GF_OK;
+    return ferror(r->fp) ? GF_ESYS : GF_ETRUNC;
+}
+
+static int open_file(gf_reader *r, size_t i)
+{
+    if (r->fp && r->own) fclose(r->fp);
+    r->fp = NULL;
+    r->cur = i;
+    r->name = r->paths[i];
+    r->offset = r->record = r->rec_offset = r->rec_record = 0;
+    r->file_frames = r->file_checkpoints = 0;
+    r->file_ended = 0;
+    r->stream_crc = 0;
+    r->crc_valid = 1;
+    for (int k = 0; k < GF_NFIELDS; k++) r->has_prev[k] = 0;
+    if (!strcmp(r->name, "-")) {
+        r->fp = fdopen(dup(0), "rb");
+        r->name = "(stdin)";
+    } else {
+        r->fp = fopen(r->name, "rb");
+    }
+    if (!r->fp) return set_err(r, GF_ESYS, NULL, NULL);
+    r->own = 1;
+    return GF_OK;
+}
+
+static void check_seekable(gf_reader *r)
+{
+    struct stat st;
+    r->seekable = fstat(fileno(r->fp), &st) == 0 && S_ISREG(st.st_mode);
+    if (r->seekable) setvbuf(r->fp, NULL, _IOFBF, 1 << 16);
+}
+
+static int read_header(gf_reader *r)
+{
+    unsigned char h[GF_HEADER_LEN];
+    size_t got;
+    int rc = read_exact(r, h, sizeof h, &got);
+    if (rc == GF_ETRUNC && got < GF_MAGIC_LEN && (got == 0 || !memcmp(h, GF_MAGIC, got)))
+        return set_err(r, got ? GF_ETRUNC : GF_EMAGIC, got ? "inside the stream header" : "empty input", NULL);
+    if (got >= GF_MAGIC_LEN && memcmp(h, GF_MAGIC, GF_MAGIC_LEN))
+        return set_err(r, GF_EMAGIC, NULL, NULL);
+    if (got < GF_MAGIC_LEN && memcmp(h, GF_MAGIC, got)) return set_err(r, GF_EMAGIC, NULL, NULL);
+    if (rc) return set_err(r, rc, "inside the stream header", NULL);
+    r->major = gf_i_get16(h + 8);
+    r->minor = gf_i_get16(h + 10);
+    if (r->major > GF_VERSION_MAJOR || r->major == 0) {
+        char v[32];
+        snprintf(v, sizeof v, "%u.%u", r->major, r->minor);
+        return set_err(r, GF_EVERSION, "format %s; this library reads major version 1", v);
+    }
+    r->stream_crc = gf_i_crc(0, h, sizeof h);
+    r->offset = GF_HEADER_LEN;
+    return GF_OK;
+}
+
+/* Read the next record's header and payload (CRC-checked) into r->payload. */
+static int read_record(gf_reader *r, uint32_t *type)
+{
+    r->rec_offset = r->offset;
+    r->rec_record = r->record;
+    unsigned char h[GF_RECHDR_LEN];
+    size_t got;
+    int rc = read_exact(r, h, sizeof h, &got);
+    if (rc == GF_ETRUNC)
+        return set_err(r, GF_ETRUNC, got ? "inside a record header" : "no end record", NULL);
+    if (rc) return set_err(r, rc, NULL, NULL);
+    uint64_t len;
+    uint32_t crc;
+    rc = gf_i_rechdr_get(h, type, &len, &crc);
+    if (rc) return set_err(r, rc, rc == GF_ECRC ? "in a record header" : "record length", NULL);
+    /* Grow with the data actually read, never by the claimed length alone. */
+    r->payload.len = 0;
+    while (r->payload.len < len) {
+        size_t chunk = len - r->payload.len > (1u << 22) ? (1u << 22) : (size_t)(len - r->payload.len);
+        if (gf_i_buf_reserve(&r->payload, r->payload.len + chunk)) return set_err(r, GF_ENOMEM, NULL, NULL);
+        rc = read_exact(r, r->payload.data + r->payload.len, chunk, &got);
+        r->payload.len += got;
+        if (rc) return set_err(r, rc, rc == GF_ETRUNC ? "inside a record payload" : NULL, NULL);
+    }
+    uint32_t pcrc = gf_i_crc(0, r->payload.data, r->payload.len);
+    if (pcrc != crc) return set_err(r, GF_ECRC, NULL, NULL);
+    if (r->crc_valid) {
+        r->stream_crc = gf_i_crc(r->stream_crc, h, sizeof h);
+        r->stream_crc = (uint32_t)crc32_combine(r->stream_crc, pcrc, (z_off_t)len);
+    }
+    r->offset += GF_RECHDR_LEN + len;
+    r->record++;
+    return GF_OK;
+}
+
+static int parse_scene(gf_reader *r, gf_scene **out)
+{
+    const unsigned char *p = r->payload.data;
+    size_t len = r->payload.len;
+    if (len < 8) return set_err(r, GF_EFORMAT, "scene record too short", NULL);
+    uint64_t tlen = gf_i_get64(p);
+    if (tlen > (uint64_t)(len - 8) * GF_MAX_INFLATE_RATIO + 64 || tlen > (1u << 30))
+        return set_err(r, GF_ELIMIT, "scene text length", NULL);
+    char *text = malloc(tlen + 1);
+    if (!text) return set_err(r, GF_ENOMEM, NULL, NULL);
+    int rc = gf_i_inflate(text, tlen, p + 8, len - 8);
+    if (rc) {
+        free(text);
+        return set_err(r, rc, "scene text does not inflate", NULL);
+    }
+    text[tlen] = 0;
+    gf_scene *s = gf_scene_new();
+    int line = 0;
+    rc = s ? gf_scene_from_text(s, text, tlen, &line) : GF_ENOMEM;
+    free(text);
+    if (rc) {
+        gf_scene_free(s);
+        return set_err(r, rc, "scene text", NULL);
+    }
+    *out = s;
+    return GF_OK;
+}
+
+static int parse_substrate(gf_reader *r, double **xy, uint32_t *n)
+{
+    const unsigned char *p = r->payload.data;
+    size_t len = r->payload.len;
+    if (len < 8) return set_err(r, GF_EFORMAT, "substrate record too short", NULL);
+    uint32_t cnt = gf_i_get32(p);
+    size_t raw = (size_t)cnt * 16;
+    if (cnt > GF_MAX_SUBSTRATE || raw > (uint64_t)(len - 8) * GF_MAX_INFLATE_RATIO + 64)
+        return set_err(r, GF_ELIMIT, "substrate count", NULL);
+    unsigned char *stage = malloc(raw + 1);
+    double *v = malloc(raw + 1);
+    int rc = stage && v ? GF_OK : GF_ENOMEM;
+    if (!rc) rc = gf_i_inflate(stage, raw, p + 8, len - 8);
+    if (!rc) rc = gf_i_buf_reserve(&r->body, raw);
+    if (!rc) {
+        gf_i_unshuffle(r->body.data, stage, (size_t)cnt * 2, 8);
+        for (size_t i = 0; i < (size_t)cnt * 2; i++) {
+            uint64_t u = gf_i_get64(r->body.data + 8 * i);
+            memcpy(&v[i], &u, 8);
+        }
+    }
+    free(stage);
+    if (rc) {
+        free(v);
+        return set_err(r, rc, "substrate", NULL);
+    }
+    *xy = v;
+    *n = cnt;
+    return GF_OK;
+}
+
+/* After the scene: look one record ahead, so that a substrate is known at
+ * open.  Anything else is held and returned first by next_record. */
+static int lookahead_substrate(gf_reader *r, int first)
+{
+    uint32_t crc_before = r->stream_crc;
+    uint32_t type;
+    int rc = read_record(r, &type);
+    if (rc) return rc;
+    if (type == GF_REC_SUBSTRATE) {
+        uint32_t scrc = gf_i_crc(0, r->payload.data, r->payload.len);
+        if (first) {
+            rc = parse_substrate(r, &r->substrate, &r->nsub);
+            if (rc) return rc;
+            r->sub_crc = scrc;
+        } else if (!r->substrate || scrc != r->sub_crc) {
+            return set_err(r, GF_ESEQUENCE, "substrate differs from the first file's", NULL);
+        }
+        r->stats.records++;
+        return GF_OK;
+    }
+    if (!first && r->substrate)
+        return set_err(r, GF_ESEQUENCE, "no substrate, but the first file has one", NULL);
+    r->held = 1;
+    r->held_type = type;
+    r->held_crc_before = crc_before;
+    return GF_OK;
+}
+
+/* Header, scene and substrate of the file open on r->fp.  The first file's
+ * become the trajectory's; later files must match them. */
+static int begin_file(gf_reader *r, int first)
+{
+    check_seekable(r);
+    int rc = read_header(r);
+    if (rc) return rc;
+    uint32_t type;
+    rc = read_record(r, &type);
+    if (rc) return rc;
+    if (type != GF_REC_SCENE) return set_err(r, GF_EFORMAT, "first record is not a scene", NULL);
+    r->stats.records++;
+    gf_scene *s = NULL;
+    rc = parse_scene(r, &s);
+    if (rc) return rc;
+    if (first) {
+        r->scene = s;
+    } else {
+        const char *key = NULL;
+        char k[128];
+        int same = gf_scene_same(r->scene, s, &key);
+        snprintf(k, sizeof k, "%s", key ? key : "?");
+        gf_scene_free(s);
+        if (!same) return set_err(r, GF_ESEQUENCE, "scene parameter '%s' differs from the first file's", k);
+    }
+    return lookahead_substrate(r, first);
+}
+
+static int start_file(gf_reader *r, size_t i)
+{
+    int rc = open_file(r, i);
+    if (rc) return rc;
+    return begin_file(r, i == 0);
+}
+
+static gf_reader *reader_new(void)
+{
+    gf_reader *r = calloc(1, sizeof *r);
+    if (!r) return NULL;
+    r->want = GF_ALL_FIELDS;
+    r->index_file = -1;
+    for (int k = 0; k < GF_NFIELDS; k++) r->stats.encoding[k] = -1;
+    return r;
+}
+
+int gf_reader_open(gf_reader **rp, const char *const *paths, size_t npaths)
+{
+    *rp = NULL;
+    if (!paths || npaths == 0) return GF_EINVAL;
+    gf_reader *r = reader_new();
+    if (!r) return GF_ENOMEM;
+    *rp = r;
+    r->paths = calloc(npaths, sizeof *r->paths);
+    if (!r->paths) return set_err(r, GF_ENOMEM, NULL, NULL);
+    r->npaths = npaths;
+    for (size_t i = 0; i < npaths; i++)
+        if (!(r->paths[i] = strdup(paths[i]))) return set_err(r, GF_ENOMEM, NULL, NULL);
+    r->name = r->paths[0];
+    return start_file(r, 0);
+}
+
+int gf_reader_open_fd(gf_reader **rp, int fd, const char *name)
+{
+    *rp = NULL;
+    gf_reader *r = reader_new();
+    if (!r) return GF_ENOMEM;
+    *rp = r;
+    r->paths = calloc(1, sizeof *r->paths);
+    if (!r->paths || !(r->paths[0] = strdup(name ? name : "(fd)"))) return set_err(r, GF_ENOMEM, NULL, NULL);
+    r->npaths = 1;
+    r->name = r->paths[0];
+    r->fp = fdopen(dup(fd), "rb");
+    if (!r->fp) return set_err(r, GF_ESYS, NULL, NULL);
+    r->own = 1;
+    r->crc_valid = 1;
+    return begin_file(r, 1);
+}
+
+void gf_reader_close(gf_reader *r)
+{
+    if (!r) return;
+    if (r->fp && r->own) fclose(r->fp);
+    for (size_t i = 0; i < r->npaths; i++) free(r->paths ? r->paths[i] : NULL);
+    free(r->paths);
+    gf_scene_free(r->scene);
+    free(r->substrate);
+    gf_i_buf_free(&r->payload);
+    gf_i_buf_free(&r->body);
+    gf_i_buf_free(&r->ckpt);
+    for (int k = 0; k < GF_NFIELDS; k++) {
+        free(r->data[k]);
+        free(r->q[0][k]);
+        free(r->q[1][k]);
+    }
+    free(r->index);
+    free(r);
+}
+
+void gf_reader_want(gf_reader *r, unsigned fields)
+{
+    fields &= GF_ALL_FIELDS;
+    for (int k = 0; k < GF_NFIELDS; k++)
+        if (!(fields & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
+    r->want = fields;
+}
+
+const gf_scene *gf_reader_scene(const gf_reader *r) { return r->scene; }
+
+uint32_t gf_reader_substrate(const gf_reader *r, const double **xy)
+{
+    if (xy) *xy = r->substrate;
+    return r->nsub;
+}
+
+void gf_reader_version(const gf_reader *r, unsigned *major, unsigned *minor)
+{
+    if (major) *major = r->major;
+    if (minor) *minor = r->minor;
+}
+
+void gf_reader_where(const gf_reader *r, const char **file, uint64_t *record, uint64_t *offset)
+{
+    if (file) *file = r->err ? r->err_name : r->name;
+    if (record) *record = r->err ? r->err_record : r->rec_record;
+    if (offset) *offset = r->err ? r->err_offset : r->rec_offset;
+}
+
+const char *gf_reader_detail(const gf_reader *r) { return r->detail; }
+
+void gf_reader_get_stats(const gf_reader *r, gf_reader_stats *s) { *s = r->stats; }
+
+/* Decode the frame in r->payload into r->data; fill f. */
+static int parse_frame(gf_reader *r, gf_frame *f)
+{
+    const unsigned char *p = r->payload.data;
+    size_t len = r->payload.len;
+    if (len < GF_FRAME_PREFIX_LEN) return set_err(r, GF_EFORMAT, "frame record too short", NULL);
+    double time = gf_i_getf64(p);
+    uint64_t step = gf_i_get64(p + 8);
+    uint32_t n = gf_i_get32(p + 16);
+    unsigned nblocks = gf_i_get16(p + 20);
+    if (!isfinite(time)) return set_err(r, GF_EFORMAT, "frame time is not finite", NULL);
+    if (n > GF_MAX_PARTICLES) return set_err(r, GF_ELIMIT, "particle count", NULL);
+    if (nblocks > GF_NFIELDS) return set_err(r, GF_EFORMAT, "too many blocks in a frame", NULL);
+    if (r->have_n && n != r->n) return set_err(r, GF_EFORMAT, "particle count changes between frames", NULL);
+    if (r->have_time && time < r->last_time) {
+        if (r->file_frames == 0) return set_err(r, GF_ESEQUENCE, "time goes back from the previous file", NULL);
+        return set_err(r, GF_EFORMAT, "frame time goes back", NULL);
+    }
+    if (r->file_frames == 0 && r->prev_file_has_time && !(time > r->prev_file_last_time))
+        return set_err(r, GF_ESEQUENCE, "its first frame is not later than the previous file's last", NULL);
+    size_t at = GF_FRAME_PREFIX_LEN;
+    unsigned seen = 0;
+    size_t m = (size_t)n * 3;
+    f->fields = 0;
+    for (unsigned b = 0; b < nblocks; b++) {
+        if (len - at < GF_BLOCKHDR_LEN) return set_err(r, GF_EFORMAT, "block header past the record", NULL);
+        const unsigned char *bh = p + at;
+        unsigned field = bh[0], enc = bh[1], width = bh[2], bflags = bh[3];
+        uint32_t raw = gf_i_get32(bh + 4), comp = gf_i_get32(bh + 8);
+        double quantum = gf_i_getf64(bh + 16);
+        at += GF_BLOCKHDR_LEN;
+        if (field >= GF_NFIELDS || (seen & GF_FIELD_BIT(field)))
+            return set_err(r, GF_EFORMAT, "unknown or repeated field in a frame", NULL);
+        seen |= GF_FIELD_BIT(field);
+        if (enc >= GF_NENCODINGS) return set_err(r, GF_EFORMAT, "unknown encoding", NULL);
+        if (comp > len - at) return set_err(r, GF_EFORMAT, "block data past the record", NULL);
+        if (raw != gf_i_body_len((int)enc, width, n) || (enc == GF_ENC_QUANT && (width < 1 || width > 8)))
+            return set_err(r, GF_EFORMAT, "block size does not match the particle count", NULL);
+        if ((uint64_t)raw > (uint64_t)comp * GF_MAX_INFLATE_RATIO + 64)
+            return set_err(r, GF_ELIMIT, "block claims more data than it can hold", NULL);
+        int delta = (bflags & GF_BLOCK_DELTA) != 0;
+        r->stats.stored_bytes[field] += comp + GF_BLOCKHDR_LEN;
+        r->stats.raw_bytes[field] += m * 8;
+        r->stats.encoding[field] = (int)enc;
+        r->stats.quantum[field] = quantum;
+        if (r->want & GF_FIELD_BIT(field)) {
+            if (delta && (!r->has_prev[field] || r->prev_quantum[field] != quantum))
+                return set_err(r, GF_EFORMAT, "delta-coded block without the frame it refers to", NULL);
+            if (gf_i_buf_reserve(&r->body, raw)) return set_err(r, GF_ENOMEM, NULL, NULL);
+            /* allocate the field arrays at the first frame: n is now trusted
+             * (the block sizes matched it and the data inflated) */
+            int rc = gf_i_inflate(r->body.data, raw, p + at, comp);
+            if (rc) return set_err(r, rc, "block data do not inflate", NULL);
+            if (!r->data[field]) {
+                r->data[field] = malloc(m * sizeof(double) + 1);
+                if (!r->data[field]) return set_err(r, GF_ENOMEM, NULL, NULL);
+            }
+            if (enc == GF_ENC_QUANT)
+                for (int s = 0; s < 2; s++)
+                    if (!r->q[s][field] && !(r->q[s][field] = malloc(m * sizeof(int64_t) + 1)))
+                        return set_err(r, GF_ENOMEM, NULL, NULL);
+            rc = gf_i_decode((int)enc, quantum, width, delta, r->body.data, raw, n,
+                             delta ? r->q[0][field] : NULL, r->q[1][field], r->data[field]);
+            if (rc) return set_err(r, GF_EFORMAT, "block values", NULL);
+            if (enc == GF_ENC_QUANT) {
+                int64_t *t = r->q[0][field];
+                r->q[0][field] = r->q[1][field];
+                r->q[1][field] = t;
+                r->has_prev[field] = 1;
+                r->prev_quantum[field] = quantum;
+            } else {
+                r->has_prev[field] = 0;
+            }
+            f->fields |= GF_FIELD_BIT(field);
+        }
+        at += comp;
+    }
+    if (at != len) return set_err(r, GF_EFORMAT, "trailing bytes in a frame record", NULL);
+    for (int k = 0; k < GF_NFIELDS; k++)
+        if (!(seen & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
+    r->n = n;
+    r->have_n = 1;
+    if (r->file_frames == 0) r->file_first_time = time;
+    r->last_time = time;
+    r->have_time = 1;
+    r->file_frames++;
+    r->stats.frames++;
+    f->time = time;
+    f->step = step;
+    f->n = n;
+    for (int k = 0; k < GF_NFIELDS; k++) f->data[k] = (f->fields & GF_FIELD_BIT(k)) ? r->data[k] : NULL;
+    return GF_OK;
+}
+
+static int parse_end(gf_reader *r)
+{
+    if (r->payload.len != GF_END_PAYLOAD_LEN) return set_err(r, GF_EFORMAT, "end record size", NULL);
+    const unsigned char *e = r->payload.data;
+    uint64_t records = gf_i_get64(e), frames = gf_i_get64(e + 8), ckpts = gf_i_get64(e + 16);
+    uint64_t bytes = gf_i_get64(e + 32);
+    uint32_t crc = gf_i_get32(e + 40);
+    r->stats.end_frames = frames;
+    /* our record counter already counts the end record itself */
+    if (r->crc_valid && (records != r->record - 1 || frames != r->file_frames ||
+                         ckpts != r->file_checkpoints || bytes != r->rec_offset))
+        return set_err(r, GF_EFORMAT, "end record counts do not match the stream", NULL);
+    (void)crc; /* compared by next_record, which knows the CRC before this record */
+    r->file_ended = 1;
+    r->stats.has_end = 1;
+    return GF_OK;
+}
+
+/* Next record of the current file; handles substrate/scene placement, end
+ * record checks and moving to the next file.  Returns the type in *type. */
+static int next_record(gf_reader *r, uint32_t *type, int follow_files)
+{
+    for (;;) {
+        if (r->err) return r->err;
+        if (r->file_ended) {
+            if (!follow_files || r->cur + 1 >= r->npaths) return GF_END;
+            if (r->have_time) {
+                r->prev_file_last_time = r->last_time;
+                r->prev_file_has_time = 1;
+            }
+            int rc = start_file(r, r->cur + 1);
+            if (rc) return rc;
+            continue;
+        }
+        uint32_t stream_crc_before = r->stream_crc;
+        int crc_ok_before = r->crc_valid;
+        int rc = GF_OK;
+        if (r->held) {
+            r->held = 0;
+            *type = r->held_type;
+            stream_crc_before = r->held_crc_before;
+        } else {
+            rc = read_record(r, type);
+        }
+        if (rc) return rc;
+        r->stats.records++;
+        switch (*type) {
+        case GF_REC_FRAME:
+        case GF_REC_INDEX:
+            return GF_OK;
+        case GF_REC_CHECKPOINT:
+            r->file_checkpoints++;
+            r->stats.checkpoints++;
+            return GF_OK;
+        case GF_REC_SUBSTRATE:
+            /* a substrate is only valid right after the scene (read at open) */
+            return set_err(r, GF_EFORMAT, "substrate record after frames or repeated", NULL);
+        case GF_REC_SCENE:
+            return set_err(r, GF_EFORMAT, "a second scene record in one file", NULL);
+        case GF_REC_END: {
+            rc = parse_end(r);
+            if (rc) return rc;
+            if (crc_ok_before && r->crc_valid) {
+                uint32_t declared = gf_i_get32(r->payload.data + 40);
+                if (declared != stream_crc_before)
+                    return set_err(r, GF_ECRC, "stream checksum in the end record does not match", NULL);
+            }
+            /* Trailing bytes after the end record mean something was appended. */
+            int c = fgetc(r->fp);
+            if (c != EOF) return set_err(r, GF_EFORMAT, "bytes after the end record", NULL);
+            *type = GF_REC_END;
+            return GF_OK;
+        }
+        default:
+            continue; /* a record type of a newer minor version: skip it */
+        }
+    }
+}
+
+int gf_reader_next_frame(gf_reader *r, gf_frame *f)
+{
+    if (r->pending) {
+        r->pending = 0;
+        *f = r->pending_frame;
+        return GF_OK;
+    }
+    for (;;) {
+        uint32_t type;
+        int rc = next_record(r, &type, 1);
+        if (rc) return rc;
+        if (type == GF_REC_FRAME) return parse_frame(r, f);
+        if (type == GF_REC_INDEX) r->stats.has_index = 1;
+        /* end of a file: loop to the next, or GF_END */
+    }
+}
+
+int gf_reader_next_raw(gf_reader *r, uint32_t *type, const void **payload, uint64_t *len)
+{
+    r->pending = 0;
+    int rc = next_record(r, type, 0);
+    if (rc == GF_END) return rc;
+    if (rc) return rc;
+    if (*type == GF_REC_END) {
+        *payload = r->payload.data;
+        *len = r->payload.len;
+        return GF_END;
+    }
+    if (*type == GF_REC_FRAME) {
+        gf_frame f;
+        rc = parse_frame(r, &f);
+        if (rc) return rc;
+    }
+    *payload = r->payload.data;
+    *len = r->payload.len;
+    return GF_OK;
+}
+
+int gf_reader_checkpoint(gf_reader *r, const void *payload, uint64_t len, double *time,
+                         uint64_t *step, gf_item *items, size_t max, size_t *nitems)
+{
+    const unsigned char *p = payload;
+    if (len < 24) return GF_EFORMAT;
+    uint32_t cnt = gf_i_get32(p + 16);
+    if (cnt > 4096) return GF_ELIMIT;
+    /* First pass: check the layout and size the buffer (names NUL-ended,
+     * data 8-byte aligned), bounded by what the payload can hold. */
+    size_t at = 24, total = 0;
+    for (uint32_t i = 0; i < cnt; i++) {
+        if (len - at < 1) return GF_EFORMAT;
+        size_t nl = p[at];
+        if (nl < 1 || nl > 63 || len - at < 1 + nl + 16) return GF_EFORMAT;
+        uint64_t raw = gf_i_get64(p + at + 1 + nl), comp = gf_i_get64(p + at + 1 + nl + 8);
+        if (comp > len - at - 1 - nl - 16) return GF_EFORMAT;
+        if (raw > comp * GF_MAX_INFLATE_RATIO + 64) return GF_ELIMIT;
+        total = ((total + nl + 1 + 7) & ~(size_t)7) + raw;
+        at += 1 + nl + 16 + comp;
+    }
+    if (at != len) return GF_EFORMAT;
+    if (gf_i_buf_reserve(&r->ckpt, total + 1)) return GF_ENOMEM;
+    /* Second pass: the buffer no longer moves, so pointers are final. */
+    at = 24;
+    size_t out = 0;
+    for (uint32_t i = 0; i < cnt; i++) {
+        size_t nl = p[at];
+        uint64_t raw = gf_i_get64(p + at + 1 + nl), comp = gf_i_get64(p + at + 1 + nl + 8);
+        char *name = (char *)r->ckpt.data + out;
+        memcpy(name, p + at + 1, nl);
+        name[nl] = 0;
+        out = (out + nl + 1 + 7) & ~(size_t)7;
+        if (gf_i_inflate(r->ckpt.data + out, raw, p + at + 1 + nl + 16, comp)) return GF_EFORMAT;
+        if (i < max) {
+            items[i].name = name;
+            items[i].data = r->ckpt.data + out;
+            items[i].size = raw;
+        }
+        out += raw;
+        at += 1 + nl + 16 + comp;
+    }
+    *time = gf_i_getf64(p);
+    *step = gf_i_get64(p + 8);
+    *nitems = cnt;
+    return GF_OK;
+}
+
+/* ---- Seeking ------------------------------------------------------------ */
+
+static int load_index_from_end(gf_reader *r, off_t size)
+{
+    if (size < GF_HEADER_LEN + GF_END_RECORD_LEN) return GF_EFORMAT;
+    unsigned char e[GF_END_RECORD_LEN];
+    if (fseeko(r->fp, size - GF_END_RECORD_LEN, SEEK_SET) || fread(e, 1, sizeof e, r->fp) != sizeof e)
+        return GF_EFORMAT;
+    uint32_t type, crc;
+    uint64_t len;
+    if (gf_i_rechdr_get(e, &type, &len, &crc) || type != GF_REC_END || len != GF_END_PAYLOAD_LEN ||
+        gf_i_crc(0, e + GF_RECHDR_LEN, GF_END_PAYLOAD_LEN) != crc)
+        return GF_EFORMAT;
+    uint64_t frames = gf_i_get64(e + GF_RECHDR_LEN + 8);
+    uint64_t ioff = gf_i_get64(e + GF_RECHDR_LEN + 24);
+    uint64_t before = gf_i_get64(e + GF_RECHDR_LEN + 32);
+    if (before != (uint64_t)size - GF_END_RECORD_LEN || ioff == 0 || ioff >= before) return GF_EFORMAT;
+    unsigned char h[GF_RECHDR_LEN];
+    if (fseeko(r->fp, (off_t)ioff, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return GF_EFORMAT;
+    if (gf_i_rechdr_get(h, &type, &len, &crc) || type != GF_REC_INDEX || len < 16 || ioff + GF_RECHDR_LEN + len != before)
+        return GF_EFORMAT;
+    unsigned char *pl = malloc(len);
+    if (!pl) return GF_ENOMEM;
+    int rc = GF_EFORMAT;
+    if (fread(pl, 1, len, r->fp) == len && gf_i_crc(0, pl, len) == crc) {
+        uint64_t cnt = gf_i_get64(pl), raw = gf_i_get64(pl + 8);
+        if (cnt == frames && raw == cnt * GF_INDEX_ENTRY_LEN && raw <= (len - 16) * GF_MAX_INFLATE_RATIO + 64) {
+            unsigned char *ent = malloc(raw + 1);
+            index_entry *ix = malloc(cnt * sizeof *ix + 1);
+            if (ent && ix && !gf_i_inflate(ent, raw, pl + 16, len - 16)) {
+                for (uint64_t i = 0; i < cnt; i++) {
+                    const unsigned char *q = ent + i * GF_INDEX_ENTRY_LEN;
+                    ix[i].offset = gf_i_get64(q);
+                    ix[i].time = gf_i_getf64(q + 8);
+                    ix[i].step = gf_i_get64(q + 16);
+                    ix[i].flags = gf_i_get32(q + 24);
+                    ix[i].record = gf_i_get32(q + 28);
+                }
+                free(r->index);
+                r->index = ix;
+                r->nindex = cnt;
+                ix = NULL;
+                rc = GF_OK;
+            }
+            free(ent);
+            free(ix);
+        }
+    }
+    free(pl);
+    return rc;
+}
+
+/* Does entry e point at a frame record with that time? */
+static int entry_valid(gf_reader *r, const index_entry *e)
+{
+    unsigned char h[GF_RECHDR_LEN + GF_FRAME_PREFIX_LEN];
+    uint32_t type, crc;
+    uint64_t len;
+    if (fseeko(r->fp, (off_t)e->offset, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return 0;
+    if (gf_i_rechdr_get(h, &type, &len, &crc) || type != GF_REC_FRAME) return 0;
+    return gf_i_getf64(h + GF_RECHDR_LEN) == e->time;
+}
+
+/* Walk record headers from the first record after the header; frames become
+ * index entries.  Stops quietly at damage: what precedes it is still good. */
+static int rebuild_index(gf_reader *r)
+{
+    size_t cap = 1024, cnt = 0;
+    index_entry *ix = malloc(cap * sizeof *ix);
+    if (!ix) return GF_ENOMEM;
+    uint64_t off = GF_HEADER_LEN;
+    uint32_t rec = 0;
+    for (;;) {
+        unsigned char h[GF_RECHDR_LEN + GF_FRAME_PREFIX_LEN];
+        uint32_t type, crc;
+        uint64_t len;
+        if (fseeko(r->fp, (off_t)off, SEEK_SET) || fread(h, 1, GF_RECHDR_LEN, r->fp) != GF_RECHDR_LEN) break;
+        if (gf_i_rechdr_get(h, &type, &len, &crc) || type == GF_REC_END) break;
+        if (type == GF_REC_FRAME) {
+            if (len < GF_FRAME_PREFIX_LEN ||
+                fread(h + GF_RECHDR_LEN, 1, GF_FRAME_PREFIX_LEN, r->fp) != GF_FRAME_PREFIX_LEN)
+                break;
+            if (cnt == cap) {
+                index_entry *n2 = realloc(ix, 2 * cap * sizeof *ix);
+                if (!n2) {
+                    free(ix);
+                    return GF_ENOMEM;
+                }
+                ix = n2;
+                cap *= 2;
+            }
+            const unsigned char *p = h + GF_RECHDR_LEN;
+            ix[cnt].offset = off;
+            ix[cnt].time = gf_i_getf64(p);
+            ix[cnt].step = gf_i_get64(p + 8);
+            ix[cnt].flags = gf_i_get16(p + 22) & GF_FRAME_KEY;
+            ix[cnt].record = rec;
+            cnt++;
+        }
+        off += GF_RECHDR_LEN + len;
+        rec++;
+    }
+    free(r->index);
+    r->index = ix;
+    r->nindex = cnt;
+    return GF_OK;
+}
+
+static int ensure_index(gf_reader *r)
+{
+    if (r->index_file == (int)r->cur) return GF_OK;
+    struct stat st;
+    if (fstat(fileno(r->fp), &st)) return GF_ESYS;
+    int rc = load_index_from_end(r, st.st_size);
+    if (!rc && r->nindex > 0 && (!entry_valid(r, &r->index[0]) || !entry_valid(r, &r->index[r->nindex - 1])))
+        rc = GF_EFORMAT;
+    if (rc) rc = rebuild_index(r);
+    if (rc) return rc;
+    r->index_file = (int)r->cur;
+    return GF_OK;
+}
+
+int gf_reader_seek_time(gf_reader *r, double t)
+{
+    if (r->err) return r->err;
+    double slack = 1e-9 * fmax(1.0, fabs(t));
+    if (r->pending && r->pending_frame.time >= t - slack) return GF_OK;
+    r->pending = 0;
+    if (!r->seekable) {
+        gf_frame f;
+        for (;;) {
+            int rc = gf_reader_next_frame(r, &f);
+            if (rc) return rc;
+            if (f.time >= t - slack) break;
+        }
+        r->pending = 1;
+        r->pending_frame = f;
+        return GF_OK;
+    }
+    for (;;) {
+        int rc = ensure_index(r);
+        if (rc) return set_err(r, rc, "building the frame index", NULL);
+        size_t i = 0;
+        while (i < r->nindex && r->index[i].time < t - slack) i++;
+        if (i == r->nindex && r->cur + 1 < r->npaths) {
+            /* the whole file is before t: go to the next one */
+            if (r->nindex) {
+                r->last_time = r->index[r->nindex - 1].time;
+                r->have_time = 1;
+                r->prev_file_last_time = r->last_time;
+                r->prev_file_has_time = 1;
+            }
+            rc = start_file(r, r->cur + 1);
+            if (rc) return rc;
+            continue;
+        }
+        if (i == r->nindex) {
+            /* past the end: leave the reader where it is, reading on gives
+             * the remaining frames (none) and the end */
+            gf_frame f;
+            for (;;) {
+                rc = gf_reader_next_frame(r, &f);
+                if (rc) return rc;
+                if (f.time >= t - slack) break;
+            }
+            r->pending = 1;
+            r->pending_frame = f;
+            return GF_OK;
+        }
+        size_t k = i;
+        while (k > 0 && !(r->index[k].flags & GF_FRAME_KEY)) k--;
+        /* Reading on is right when the target is ahead and no key frame lies
+         * between here and it (our decoding state is then what it needs). */
+        int forward = r->index[i].offset >= r->offset && r->index[k].offset < r->offset;
+        if (!forward) {
+            r->held = 0;
+            if (fseeko(r->fp, (off_t)r->index[k].offset, SEEK_SET)) return set_err(r, GF_ESYS, NULL, NULL);
+            r->offset = r->index[k].offset;
+            r->record = r->index[k].record;
+            r->crc_valid = 0;
+            r->file_frames = k; /* frames before this one in the file */
+            r->have_time = 0;
+            for (int f2 = 0; f2 < GF_NFIELDS; f2++) r->has_prev[f2] = 0;
+        }
+        gf_frame f;
+        for (;;) {
+            rc = gf_reader_next_frame(r, &f);
+            if (rc) return rc;
+            if (f.time >= t - slack) break;
+        }
+        r->pending = 1;
+        r->pending_frame = f;
+        return GF_OK;
+    }
+}

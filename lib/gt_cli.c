@@ -1,0 +1,435 @@
+/* gt_cli.c -- the parameter table parser, messages and stream opening that
+ * every granular program shares (see gtool.h for the contract). */
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "gtool.h"
+
+static const char *prog_name = "granular";
+
+void gt_set_prog(const char *prog) { prog_name = prog; }
+const char *gt_prog(void) { return prog_name; }
+
+static void vmsg(const char *fmt, va_list ap)
+{
+    fprintf(stderr, "%s: ", prog_name);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+}
+
+void gt_warn(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vmsg(fmt, ap);
+    va_end(ap);
+}
+
+void gt_die(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vmsg(fmt, ap);
+    va_end(ap);
+    exit(GT_EXIT_DATA);
+}
+
+void gt_usage(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vmsg(fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "Try '%s --help' for more information.\n", prog_name);
+    exit(GT_EXIT_USAGE);
+}
+
+static void reader_message(gf_reader *r, int rc)
+{
+    const char *file = "?";
+    uint64_t rec = 0, off = 0;
+    gf_reader_where(r, &file, &rec, &off);
+    const char *detail = gf_reader_detail(r);
+    int e = errno;
+    fprintf(stderr, "%s: %s: record %llu at byte %llu: %s", prog_name, file,
+            (unsigned long long)rec, (unsigned long long)off, gf_strerror(rc));
+    if (detail && *detail) fprintf(stderr, " (%s)", detail);
+    if (rc == GF_ESYS) fprintf(stderr, ": %s", strerror(e));
+    fputc('\n', stderr);
+}
+
+void gt_warn_reader(gf_reader *r, int rc) { reader_message(r, rc); }
+
+void gt_die_reader(gf_reader *r, int rc)
+{
+    reader_message(r, rc);
+    exit(GT_EXIT_DATA);
+}
+
+int gt_parse_double(const char *s, double *v)
+{
+    if (!s || !*s) return -1;
+    char *end;
+    errno = 0;
+    double d = strtod(s, &end);
+    while (isspace((unsigned char)*end)) end++;
+    if (end == s || *end || errno == ERANGE || !isfinite(d)) return -1;
+    *v = d;
+    return 0;
+}
+
+int gt_parse_long(const char *s, long *v)
+{
+    if (!s || !*s) return -1;
+    char *end;
+    errno = 0;
+    long l = strtol(s, &end, 10);
+    while (isspace((unsigned char)*end)) end++;
+    if (end == s || *end || errno == ERANGE) return -1;
+    *v = l;
+    return 0;
+}
+
+static int nparams(const gt_tool *t)
+{
+    int n = 0;
+    while (t->params[n].key) n++;
+    return n;
+}
+
+static int same_key(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++) {
+        char x = *a == '_' ? '-' : *a, y = *b == '_' ? '-' : *b;
+        if (x != y) return 0;
+    }
+    return *a == *b;
+}
+
+static int find_param(const gt_tool *t, const char *key, size_t len)
+{
+    for (int i = 0; t->params[i].key; i++) {
+        const char *k = t->params[i].key;
+        if (strlen(k) != len) continue;
+        char buf[128];
+        if (len >= sizeof buf) continue;
+        memcpy(buf, key, len);
+        buf[len] = 0;
+        if (same_key(k, buf)) return i;
+    }
+    return -1;
+}
+
+static void set_value(gt_opts *o, int i, const char *v, int level)
+{
+    free(o->value[i]);
+    o->value[i] = strdup(v);
+    if (!o->value[i]) gt_die("out of memory");
+    o->given[i] = level;
+}
+
+void gt_help(const gt_tool *t, FILE *f)
+{
+    fprintf(f, "Usage: %s %s\n\n%s\n\nOptions:\n", t->prog, t->usage, t->about);
+    for (int i = 0; t->params[i].key; i++) {
+        const gt_param *p = &t->params[i];
+        char lhs[96];
+        const char *arg = p->kind == GT_FLAG ? "" : p->kind == GT_STR ? " TEXT" : p->kind == GT_INT ? " N" : " X";
+        if (p->shortopt)
+            snprintf(lhs, sizeof lhs, "  -%c, --%s%s", p->shortopt, p->key, arg);
+        else
+            snprintf(lhs, sizeof lhs, "      --%s%s", p->key, arg);
+        fprintf(f, "%-28s %s", lhs, p->help);
+        if (p->unit && *p->unit) fprintf(f, " [%s]", p->unit);
+        if (p->def && p->kind != GT_FLAG) fprintf(f, " (default %s)", p->def);
+        fputc('\n', f);
+    }
+    if (t->scene_option)
+        fprintf(f, "%-28s %s\n", "      --scene FILE",
+                "read `key = value` parameter lines from FILE (the command line wins)");
+    fprintf(f, "%-28s %s\n%-28s %s\n", "  -h, --help", "show this help and exit", "      --version",
+            "show the version and exit");
+}
+
+static void read_scene_file(gt_opts *o, const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) gt_usage("cannot open scene file %s: %s", path, strerror(errno));
+    char line[4096];
+    int lineno = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        char *p = line;
+        while (isspace((unsigned char)*p)) p++;
+        if (!*p || *p == '#') continue;
+        char *eq = strchr(p, '=');
+        if (!eq) gt_usage("%s:%d: expected 'key = value'", path, lineno);
+        char *ke = eq;
+        while (ke > p && isspace((unsigned char)ke[-1])) ke--;
+        char *v = eq + 1;
+        while (isspace((unsigned char)*v)) v++;
+        char *ve = v + strlen(v);
+        while (ve > v && isspace((unsigned char)ve[-1])) ve--;
+        *ve = 0;
+        int i = find_param(o->tool, p, (size_t)(ke - p));
+        if (i < 0) {
+            *ke = 0;
+            gt_usage("%s:%d: unknown parameter '%s'", path, lineno, p);
+        }
+        if (o->tool->params[i].kind == GT_FLAG && !*v) v = "1";
+        /* the command line wins: only fill what it did not give */
+        if (o->given[i] < 2) set_value(o, i, v, 1);
+    }
+    if (ferror(f)) gt_usage("cannot read scene file %s: %s", path, strerror(errno));
+    fclose(f);
+}
+
+void gt_parse(gt_opts *o, const gt_tool *t, int argc, char **argv)
+{
+    gt_set_prog(t->prog);
+    int n = nparams(t);
+    memset(o, 0, sizeof *o);
+    o->tool = t;
+    o->value = calloc((size_t)n + 1, sizeof *o->value);
+    o->given = calloc((size_t)n + 1, sizeof *o->given);
+    o->args = calloc((size_t)argc + 1, sizeof *o->args);
+    if (!o->value || !o->given || !o->args) gt_die("out of memory");
+    for (int i = 0; i < n; i++)
+        if (t->params[i].def) set_value(o, i, t->params[i].def, 0);
+    const char *scene = NULL;
+    int only_args = 0;
+    for (int a = 1; a < argc; a++) {
+        char *s = argv[a];
+        if (only_args || s[0] != '-' || !strcmp(s, "-")) {
+            o->args[o->nargs++] = s;
+            continue;
+        }
+        if (!strcmp(s, "--")) {
+            only_args = 1;
+            continue;
+        }
+        if (!strcmp(s, "-h") || !strcmp(s, "--help")) {
+            gt_help(t, stdout);
+            exit(GT_EXIT_OK);
+        }
+        if (!strcmp(s, "--version")) {
+            printf("%s (granular) %s, gframe format %d.%d\n", t->prog, GT_VERSION, GF_VERSION_MAJOR,
+                   GF_VERSION_MINOR);
+            exit(GT_EXIT_OK);
+        }
+        int i = -1;
+        const char *val = NULL;
+        if (s[1] == '-') {
+            const char *k = s + 2, *eq = strchr(k, '=');
+            size_t len = eq ? (size_t)(eq - k) : strlen(k);
+            if (t->scene_option && len == 5 && !strncmp(k, "scene", 5)) {
+                if (eq) scene = eq + 1;
+                else if (a + 1 < argc) scene = argv[++a];
+                else gt_usage("option '--scene' needs a file");
+                continue;
+            }
+            i = find_param(t, k, len);
+            if (i < 0) gt_usage("unknown option '%.*s'", (int)(len + 2), s);
+            if (eq) val = eq + 1;
+        } else {
+            if (s[2]) {
+                /* -oFILE */
+                for (int j = 0; j < n; j++)
+                    if (t->params[j].shortopt == s[1]) i = j;
+                if (i < 0) gt_usage("unknown option '-%c'", s[1]);
+                if (t->params[i].kind == GT_FLAG) gt_usage("option '-%c' takes no argument", s[1]);
+                val = s + 2;
+            } else {
+                for (int j = 0; j < n; j++)
+                    if (t->params[j].shortopt == s[1]) i = j;
+                if (i < 0) gt_usage("unknown option '%s'", s);
+            }
+        }
+        const gt_param *p = &t->params[i];
+        if (p->kind == GT_FLAG) {
+            if (val) gt_usage("option '--%s' takes no argument", p->key);
+            set_value(o, i, "1", 2);
+            continue;
+        }
+        if (!val) {
+            if (a + 1 >= argc) gt_usage("option '--%s' needs a value", p->key);
+            val = argv[++a];
+        }
+        set_value(o, i, val, 2);
+    }
+    if (scene) read_scene_file(o, scene);
+}
+
+void gt_opts_free(gt_opts *o)
+{
+    int n = nparams(o->tool);
+    for (int i = 0; i < n; i++) free(o->value[i]);
+    free(o->value);
+    free(o->given);
+    free(o->args);
+}
+
+static int must_find(const gt_opts *o, const char *key)
+{
+    int i = find_param(o->tool, key, strlen(key));
+    if (i < 0) {
+        gt_warn("internal error: no parameter '%s'", key);
+        abort();
+    }
+    return i;
+}
+
+const char *gt_str(const gt_opts *o, const char *key) { return o->value[must_find(o, key)]; }
+int gt_given(const gt_opts *o, const char *key) { return o->given[must_find(o, key)]; }
+
+int gt_flag(const gt_opts *o, const char *key)
+{
+    const char *v = o->value[must_find(o, key)];
+    if (!v) return 0;
+    if (!strcmp(v, "1") || !strcmp(v, "yes") || !strcmp(v, "true") || !strcmp(v, "on")) return 1;
+    if (!strcmp(v, "0") || !strcmp(v, "no") || !strcmp(v, "false") || !strcmp(v, "off")) return 0;
+    gt_usage("option '--%s' is a switch: use yes or no, not '%s'", key, v);
+}
+
+double gt_num(const gt_opts *o, const char *key, double lo, double hi)
+{
+    const char *v = o->value[must_find(o, key)];
+    double d;
+    if (!v) gt_usage("option '--%s' is required", key);
+    if (gt_parse_double(v, &d)) gt_usage("option '--%s': '%s' is not a number", key, v);
+    if (d < lo || d > hi) gt_usage("option '--%s': %s is out of range [%g, %g]", key, v, lo, hi);
+    return d;
+}
+
+long gt_int(const gt_opts *o, const char *key, long lo, long hi)
+{
+    const char *v = o->value[must_find(o, key)];
+    long l;
+    if (!v) gt_usage("option '--%s' is required", key);
+    if (gt_parse_long(v, &l)) gt_usage("option '--%s': '%s' is not an integer", key, v);
+    if (l < lo || l > hi) gt_usage("option '--%s': %s is out of range [%ld, %ld]", key, v, lo, hi);
+    return l;
+}
+
+void gt_output_open(gt_output *out, const char *path, int binary)
+{
+    memset(out, 0, sizeof *out);
+    out->binary = binary;
+    if (!path || !strcmp(path, "-")) {
+        if (binary && isatty(1))
+            gt_usage("refusing to write a binary stream to a terminal (use -o FILE or a pipe)");
+        out->fd = 1;
+        return;
+    }
+    out->path = strdup(path);
+    size_t len = strlen(path) + 16;
+    out->tmp = malloc(len);
+    if (!out->path || !out->tmp) gt_die("out of memory");
+    snprintf(out->tmp, len, "%s.tmpXXXXXX", path);
+    out->fd = mkstemp(out->tmp);
+    if (out->fd < 0) gt_die("cannot create %s: %s", out->tmp, strerror(errno));
+    fchmod(out->fd, 0644 & ~(mode_t)0);
+}
+
+void gt_output_commit(gt_output *out)
+{
+    if (!out->path) return;
+    if (fsync(out->fd) && errno != EINVAL) {
+        int e = errno;
+        gt_output_abort(out);
+        gt_die("%s: %s", out->path, strerror(e));
+    }
+    if (close(out->fd)) {
+        int e = errno;
+        out->fd = -1;
+        gt_output_abort(out);
+        gt_die("%s: %s", out->path, strerror(e));
+    }
+    out->fd = -1;
+    if (rename(out->tmp, out->path)) {
+        int e = errno;
+        gt_output_abort(out);
+        gt_die("cannot move output into place as %s: %s", out->path, strerror(e));
+    }
+    free(out->tmp);
+    free(out->path);
+    out->tmp = out->path = NULL;
+}
+
+void gt_output_abort(gt_output *out)
+{
+    if (!out->path) return;
+    if (out->fd >= 0) close(out->fd);
+    unlink(out->tmp);
+    free(out->tmp);
+    free(out->path);
+    out->tmp = out->path = NULL;
+}
+
+void gt_close_stdout(void)
+{
+    if (fflush(stdout) || ferror(stdout)) {
+        if (errno == EPIPE) exit(GT_EXIT_OK);
+        gt_die("write error on standard output: %s", strerror(errno));
+    }
+    if (fclose(stdout) && errno != EPIPE) gt_die("write error on standard output: %s", strerror(errno));
+}
+
+gf_reader *gt_open_inputs(char **paths, int npaths)
+{
+    static const char *dash[] = {"-"};
+    const char *const *p = npaths ? (const char *const *)paths : dash;
+    size_t n = npaths ? (size_t)npaths : 1;
+    if (n == 1 && !strcmp(p[0], "-") && isatty(0))
+        gt_usage("no input: give a stream file or pipe one into standard input");
+    gf_reader *r = NULL;
+    int rc = gf_reader_open(&r, p, n);
+    if (rc) {
+        if (!r) gt_die("%s", gf_strerror(rc));
+        gt_die_reader(r, rc);
+    }
+    return r;
+}
+
+void gt_write_opts(const gt_opts *o, gf_write_opts *w)
+{
+    gf_write_opts_default(w);
+    if (find_param(o->tool, "encoding", 8) >= 0) {
+        const char *e = gt_str(o, "encoding");
+        /* "quant" for all fields, or per field "pos=quant,vel=f32" */
+        const char *p = e;
+        while (p && *p) {
+            const char *c = strchr(p, ',');
+            size_t len = c ? (size_t)(c - p) : strlen(p);
+            char item[64];
+            if (len >= sizeof item) gt_usage("option '--encoding': '%s' is too long", e);
+            memcpy(item, p, len);
+            item[len] = 0;
+            char *eq = strchr(item, '=');
+            if (eq) {
+                *eq = 0;
+                int f = gf_field_from_name(item), enc = gf_encoding_from_name(eq + 1);
+                if (f < 0 || enc < 0) gt_usage("option '--encoding': bad item '%.*s'", (int)len, p);
+                w->encoding[f] = enc;
+            } else {
+                int enc = gf_encoding_from_name(item);
+                if (enc < 0) gt_usage("option '--encoding': unknown encoding '%s' (f64, f32 or quant)", item);
+                for (int f = 0; f < GF_NFIELDS; f++) w->encoding[f] = enc;
+            }
+            p = c ? c + 1 : NULL;
+        }
+    }
+    static const char *const qkeys[GF_NFIELDS] = {"quantum-pos", "quantum-vel", "quantum-omega"};
+    for (int f = 0; f < GF_NFIELDS; f++)
+        if (find_param(o->tool, qkeys[f], strlen(qkeys[f])) >= 0)
+            w->quantum[f] = gt_num(o, qkeys[f], 1e-300, 1e6);
+    if (find_param(o->tool, "key-interval", 12) >= 0)
+        w->key_interval = (unsigned)gt_int(o, "key-interval", 1, 1000000);
+    if (find_param(o->tool, "level", 5) >= 0) w->level = (int)gt_int(o, "level", 1, 9);
+}

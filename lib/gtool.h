@@ -1,0 +1,111 @@
+/* gtool.h -- what every granular program shares beyond the format: the
+ * parameter table, messages and exit codes, and opening inputs and outputs.
+ *
+ * Each program declares its parameters once, in a table of {key, default,
+ * unit, help}.  From it come the GNU long options (--phi 0.2, --phi=0.2), the
+ * `key = value` lines a scene file may hold, and --help; nothing else lists
+ * the options, so the help cannot drift from what is accepted.
+ *
+ * Messages follow Unix tools: one stderr line `prog: what: why`.  Exit codes:
+ * 0 success, 1 runtime or data error, 2 usage error.  Not installed: this is
+ * the tools' library, not part of libgframe's API.
+ */
+#ifndef GTOOL_H
+#define GTOOL_H
+
+#include <stdarg.h>
+#include <stdio.h>
+
+#include "gframe.h"
+
+#define GT_VERSION "0.1.0" /* the suite's version, shown by --version */
+
+enum { GT_EXIT_OK = 0, GT_EXIT_DATA = 1, GT_EXIT_USAGE = 2 };
+
+/* Parameter kinds. */
+enum { GT_STR = 0, GT_NUM, GT_INT, GT_FLAG };
+
+typedef struct {
+    const char *key;   /* long option and scene-file key */
+    int kind;          /* GT_STR, GT_NUM (double), GT_INT, GT_FLAG (no argument) */
+    const char *def;   /* default as text, NULL for none */
+    const char *unit;  /* for --help: "cm", "s", "" */
+    const char *help;  /* one line */
+    char shortopt;     /* 0 or a letter, e.g. 'o' */
+} gt_param;
+
+typedef struct {
+    const char *prog;       /* name in messages */
+    const char *usage;      /* synopsis after the name */
+    const char *about;      /* one paragraph for --help */
+    const gt_param *params; /* terminated by {NULL} */
+    int scene_option;       /* accept --scene FILE of key = value lines */
+} gt_tool;
+
+/* Parsed values: one slot per table entry. */
+typedef struct {
+    const gt_tool *tool;
+    char **value;     /* text of each parameter (default, scene file or command line) */
+    int *given;       /* 2 command line, 1 scene file, 0 default */
+    char **args;      /* positional arguments */
+    int nargs;
+} gt_opts;
+
+/* Set the program name used in messages. */
+void gt_set_prog(const char *prog);
+const char *gt_prog(void);
+
+/* Messages.  gt_die: error and exit(1); gt_usage: error, hint and exit(2). */
+void gt_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+_Noreturn void gt_die(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+_Noreturn void gt_usage(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* A library error on a reader: "prog: FILE: record R at byte B: message (detail)". */
+_Noreturn void gt_die_reader(gf_reader *r, int rc);
+/* Same text without exiting, for warnings. */
+void gt_warn_reader(gf_reader *r, int rc);
+
+/* Parse argv against the tool's table.  Handles --help and --version (print,
+ * exit 0), and --scene FILE when enabled.  Exits 2 on a usage error. */
+void gt_parse(gt_opts *o, const gt_tool *tool, int argc, char **argv);
+void gt_opts_free(gt_opts *o);
+
+/* Value access; the key must be in the table (a programming error otherwise).
+ * Numbers are checked: trailing junk, range [lo, hi] (use -INFINITY/INFINITY
+ * for open); failure exits 2 naming the option. */
+const char *gt_str(const gt_opts *o, const char *key);     /* NULL if unset */
+double gt_num(const gt_opts *o, const char *key, double lo, double hi);
+long gt_int(const gt_opts *o, const char *key, long lo, long hi);
+int gt_flag(const gt_opts *o, const char *key);
+int gt_given(const gt_opts *o, const char *key);           /* 0, 1 or 2 as above */
+/* Print --help text to f. */
+void gt_help(const gt_tool *tool, FILE *f);
+
+/* Strict text to number conversion: 0 on success, -1 on junk or range. */
+int gt_parse_double(const char *s, double *v);
+int gt_parse_long(const char *s, long *v);
+
+/* Open an output for binary stream data: "-" or NULL is stdout, refused when
+ * it is a terminal.  Files are written under a temporary name and moved into
+ * place by gt_output_commit, so a failure never leaves a half-written file. */
+typedef struct {
+    int fd;
+    char *path;  /* final path, NULL for stdout */
+    char *tmp;   /* temporary path */
+    int binary;
+} gt_output;
+void gt_output_open(gt_output *out, const char *path, int binary);
+/* fsync (files), close, rename into place; exits 1 with a message on failure. */
+void gt_output_commit(gt_output *out);
+/* Remove the temporary file (after an error). */
+void gt_output_abort(gt_output *out);
+/* Close stdout with a check, so a full disk is never silent (call at exit of
+ * text-writing tools). */
+void gt_close_stdout(void);
+
+/* Open a reader over argv-style inputs (none means stdin); exits 1 on error. */
+gf_reader *gt_open_inputs(char **paths, int npaths);
+/* Writer options from the common --encoding / --quantum-* / --level / --key
+ * parameters when the table has them. */
+void gt_write_opts(const gt_opts *o, gf_write_opts *w);
+
+#endif
