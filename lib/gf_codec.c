@@ -14,7 +14,6 @@
  * compression comes from.
  */
 #include <math.h>
-#include <zlib.h>
 
 #include "gf_internal.h"
 
@@ -63,44 +62,56 @@ uint32_t gf_i_crc(uint32_t crc, const void *p, size_t n)
     return crc;
 }
 
-int gf_i_deflate(gf_i_buf *dst, const void *src, size_t len, int level)
+void gf_i_zs_end(gf_i_zs *zs)
 {
-    z_stream z;
-    memset(&z, 0, sizeof z);
-    if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-        return GF_EZLIB;
-    uLong bound = deflateBound(&z, (uLong)len);
-    int rc = gf_i_buf_reserve(dst, dst->len + bound);
-    if (rc) {
-        deflateEnd(&z);
-        return rc;
+    if (zs->ready == 1) deflateEnd(&zs->z);
+    if (zs->ready == 2) inflateEnd(&zs->z);
+    zs->ready = 0;
+}
+
+int gf_i_deflate(gf_i_zs *zs, gf_i_buf *dst, const void *src, size_t len, int level)
+{
+    if (len > UINT32_MAX) return GF_ELIMIT;
+    if (zs->ready == 1 && zs->level == level) {
+        if (deflateReset(&zs->z) != Z_OK) return GF_EZLIB;
+    } else {
+        gf_i_zs_end(zs);
+        memset(&zs->z, 0, sizeof zs->z);
+        if (deflateInit2(&zs->z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) return GF_EZLIB;
+        zs->ready = 1;
+        zs->level = level;
     }
-    z.next_in = (Bytef *)src;
-    z.avail_in = (uInt)len;
-    z.next_out = dst->data + dst->len;
-    z.avail_out = (uInt)bound;
-    int zr = deflate(&z, Z_FINISH);
-    size_t out = bound - z.avail_out;
-    deflateEnd(&z);
+    uLong bound = deflateBound(&zs->z, (uLong)len);
+    int rc = gf_i_buf_reserve(dst, dst->len + bound);
+    if (rc) return rc;
+    zs->z.next_in = (Bytef *)src;
+    zs->z.avail_in = (uInt)len;
+    zs->z.next_out = dst->data + dst->len;
+    zs->z.avail_out = (uInt)bound;
+    int zr = deflate(&zs->z, Z_FINISH);
     if (zr != Z_STREAM_END) return GF_EZLIB;
-    dst->len += out;
+    dst->len += bound - zs->z.avail_out;
     return GF_OK;
 }
 
-int gf_i_inflate(void *out, size_t raw_len, const void *src, size_t comp_len)
+int gf_i_inflate(gf_i_zs *zs, void *out, size_t raw_len, const void *src, size_t comp_len)
 {
-    z_stream z;
-    memset(&z, 0, sizeof z);
-    if (inflateInit2(&z, -15) != Z_OK) return GF_EZLIB;
-    z.next_in = (Bytef *)src;
-    z.avail_in = (uInt)comp_len;
-    z.next_out = out;
-    z.avail_out = (uInt)raw_len;
-    int zr = inflate(&z, Z_FINISH);
-    size_t got = raw_len - z.avail_out;
-    int left_in = z.avail_in != 0;
-    inflateEnd(&z);
-    if (zr != Z_STREAM_END || got != raw_len || left_in) return GF_EFORMAT;
+    if (raw_len > UINT32_MAX || comp_len > UINT32_MAX) return GF_ELIMIT;
+    if (zs->ready == 2) {
+        if (inflateReset(&zs->z) != Z_OK) return GF_EZLIB;
+    } else {
+        gf_i_zs_end(zs);
+        memset(&zs->z, 0, sizeof zs->z);
+        if (inflateInit2(&zs->z, -15) != Z_OK) return GF_EZLIB;
+        zs->ready = 2;
+    }
+    zs->z.next_in = (Bytef *)src;
+    zs->z.avail_in = (uInt)comp_len;
+    zs->z.next_out = out;
+    zs->z.avail_out = (uInt)raw_len;
+    int zr = inflate(&zs->z, Z_FINISH);
+    size_t got = raw_len - zs->z.avail_out;
+    if (zr != Z_STREAM_END || got != raw_len || zs->z.avail_in != 0) return GF_EFORMAT;
     return GF_OK;
 }
 
@@ -211,37 +222,38 @@ int gf_i_decode(int encoding, double quantum, unsigned width, int delta,
     if (encoding != GF_ENC_QUANT && delta) return GF_EFORMAT;
     if (body_len != m * w) return GF_EFORMAT;
     if (delta && !prev) return GF_ESTATE;
-    /* Unshuffle one plane at a time straight into the value accumulators: the
-     * fast path for the common widths keeps this pass cheap next to inflate. */
-    if (encoding == GF_ENC_F64 || encoding == GF_ENC_F32) {
-        for (uint32_t i = 0; i < n; i++)
-            for (int c = 0; c < 3; c++) {
-                size_t j = CM(i, c, n);
-                uint64_t u = 0;
-                for (unsigned k = 0; k < w; k++) u |= (uint64_t)body[(size_t)k * m + j] << (8 * k);
-                double x;
-                if (w == 8) {
-                    memcpy(&x, &u, 8);
-                } else {
-                    uint32_t u32 = (uint32_t)u;
-                    float f;
-                    memcpy(&f, &u32, 4);
-                    x = f;
-                }
-                v[3 * (size_t)i + c] = x;
-            }
-        return GF_OK;
+    /* Gather the byte planes into whole values, one plane at a time: each
+     * pass is a sequential, vectorisable sweep, which keeps decoding cheap
+     * next to inflate.  cur doubles as the accumulator. */
+    uint64_t *acc = (uint64_t *)cur;
+    for (size_t j = 0; j < m; j++) acc[j] = body[j];
+    for (unsigned k = 1; k < w; k++) {
+        const unsigned char *plane = body + (size_t)k * m;
+        unsigned shift = 8 * k;
+        for (size_t j = 0; j < m; j++) acc[j] |= (uint64_t)plane[j] << shift;
     }
-    for (uint32_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++) {
-            size_t j = CM(i, c, n);
-            uint64_t z = 0;
-            for (unsigned k = 0; k < w; k++) z |= (uint64_t)body[(size_t)k * m + j] << (8 * k);
-            int64_t q = unzigzag(z);
-            if (delta) q = (int64_t)((uint64_t)q + (uint64_t)prev[j]); /* wraps, never UB */
-            cur[j] = q;
-            v[3 * (size_t)i + c] = (double)q * quantum;
+    for (int c = 0; c < 3; c++) {
+        uint64_t *a = acc + (size_t)c * n;
+        const int64_t *pv = prev ? prev + (size_t)c * n : NULL;
+        double *out = v + c;
+        if (encoding == GF_ENC_F64) {
+            for (uint32_t i = 0; i < n; i++) memcpy(&out[3 * (size_t)i], &a[i], 8);
+        } else if (encoding == GF_ENC_F32) {
+            for (uint32_t i = 0; i < n; i++) {
+                uint32_t u = (uint32_t)a[i];
+                float f;
+                memcpy(&f, &u, 4);
+                out[3 * (size_t)i] = f;
+            }
+        } else {
+            int64_t *q = (int64_t *)a;
+            for (uint32_t i = 0; i < n; i++) {
+                int64_t d = unzigzag(a[i]);
+                q[i] = delta ? (int64_t)((uint64_t)d + (uint64_t)pv[i]) : d; /* wraps, never UB */
+                out[3 * (size_t)i] = (double)q[i] * quantum;
+            }
         }
+    }
     return GF_OK;
 }
 

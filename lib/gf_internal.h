@@ -11,6 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <zlib.h>
+
 #include "gframe.h"
 
 #define GF_MAGIC "\x89GFR\r\n\x1a\n" /* PNG-style: catches text-mode mangling */
@@ -46,11 +48,19 @@ int gf_i_buf_reserve(gf_i_buf *b, size_t cap);   /* GF_OK or GF_ENOMEM */
 int gf_i_buf_append(gf_i_buf *b, const void *p, size_t n);
 void gf_i_buf_free(gf_i_buf *b);
 
+/* A deflate or inflate state kept across blocks: initialising zlib costs
+ * more than compressing a small block, so each handle keeps one and resets it. */
+typedef struct {
+    z_stream z;
+    int ready; /* 1 deflate, 2 inflate */
+    int level;
+} gf_i_zs;
 /* Raw deflate of src into dst (appended), at level. */
-int gf_i_deflate(gf_i_buf *dst, const void *src, size_t len, int level);
+int gf_i_deflate(gf_i_zs *zs, gf_i_buf *dst, const void *src, size_t len, int level);
 /* Raw inflate of exactly raw_len bytes from src[comp_len] into out; GF_EZLIB
  * or GF_EFORMAT when the data do not inflate to exactly raw_len bytes. */
-int gf_i_inflate(void *out, size_t raw_len, const void *src, size_t comp_len);
+int gf_i_inflate(gf_i_zs *zs, void *out, size_t raw_len, const void *src, size_t comp_len);
+void gf_i_zs_end(gf_i_zs *zs);
 
 /* Field codec.  Values are 3 n doubles (xyz per particle).
  * Encode: writes the block body (before deflate) into body, sets *width and
@@ -59,7 +69,8 @@ int gf_i_inflate(void *out, size_t raw_len, const void *src, size_t comp_len);
 int gf_i_encode(int encoding, double quantum, const double *v, uint32_t n,
                 const int64_t *prev, int64_t *cur, gf_i_buf *body, unsigned *width);
 /* Decode a block body back into 3 n doubles.  prev/cur as above (prev needed
- * when delta, NULL otherwise). */
+ * when delta, NULL otherwise); cur (3 n values) is needed for every encoding,
+ * as scratch for f64 and f32. */
 int gf_i_decode(int encoding, double quantum, unsigned width, int delta,
                 const unsigned char *body, size_t body_len, uint32_t n,
                 const int64_t *prev, int64_t *cur, double *v);

@@ -17,7 +17,6 @@
 #include <stdio.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include "gf_internal.h"
 
@@ -83,6 +82,7 @@ struct gf_reader {
 
     gf_i_buf ckpt;          /* decoded checkpoint items */
     gf_reader_stats stats;
+    gf_i_zs zs;
 };
 
 static int set_err(gf_reader *r, int rc, const char *fmt, const char *arg)
@@ -203,7 +203,7 @@ static int parse_scene(gf_reader *r, gf_scene **out)
         return set_err(r, GF_ELIMIT, "scene text length", NULL);
     char *text = malloc(tlen + 1);
     if (!text) return set_err(r, GF_ENOMEM, NULL, NULL);
-    int rc = gf_i_inflate(text, tlen, p + 8, len - 8);
+    int rc = gf_i_inflate(&r->zs, text, tlen, p + 8, len - 8);
     if (rc) {
         free(text);
         return set_err(r, rc, "scene text does not inflate", NULL);
@@ -233,7 +233,7 @@ static int parse_substrate(gf_reader *r, double **xy, uint32_t *n)
     unsigned char *stage = malloc(raw + 1);
     double *v = malloc(raw + 1);
     int rc = stage && v ? GF_OK : GF_ENOMEM;
-    if (!rc) rc = gf_i_inflate(stage, raw, p + 8, len - 8);
+    if (!rc) rc = gf_i_inflate(&r->zs, stage, raw, p + 8, len - 8);
     if (!rc) rc = gf_i_buf_reserve(&r->body, raw);
     if (!rc) {
         gf_i_unshuffle(r->body.data, stage, (size_t)cnt * 2, 8);
@@ -369,6 +369,7 @@ void gf_reader_close(gf_reader *r)
     gf_i_buf_free(&r->payload);
     gf_i_buf_free(&r->body);
     gf_i_buf_free(&r->ckpt);
+    gf_i_zs_end(&r->zs);
     for (int k = 0; k < GF_NFIELDS; k++) {
         free(r->data[k]);
         free(r->q[0][k]);
@@ -462,14 +463,13 @@ static int parse_frame(gf_reader *r, gf_frame *f)
             if (gf_i_buf_reserve(&r->body, raw)) return set_err(r, GF_ENOMEM, NULL, NULL);
             /* allocate the field arrays at the first frame: n is now trusted
              * (the block sizes matched it and the data inflated) */
-            int rc = gf_i_inflate(r->body.data, raw, p + at, comp);
+            int rc = gf_i_inflate(&r->zs, r->body.data, raw, p + at, comp);
             if (rc) return set_err(r, rc, "block data do not inflate", NULL);
             if (!r->data[field]) {
                 r->data[field] = malloc(m * sizeof(double) + 1);
                 if (!r->data[field]) return set_err(r, GF_ENOMEM, NULL, NULL);
             }
-            if (enc == GF_ENC_QUANT)
-                for (int s = 0; s < 2; s++)
+            for (int s = 0; s < 2; s++)
                     if (!r->q[s][field] && !(r->q[s][field] = malloc(m * sizeof(int64_t) + 1)))
                         return set_err(r, GF_ENOMEM, NULL, NULL);
             rc = gf_i_decode((int)enc, quantum, width, delta, r->body.data, raw, n,
@@ -654,7 +654,7 @@ int gf_reader_checkpoint(gf_reader *r, const void *payload, uint64_t len, double
         memcpy(name, p + at + 1, nl);
         name[nl] = 0;
         out = (out + nl + 1 + 7) & ~(size_t)7;
-        if (gf_i_inflate(r->ckpt.data + out, raw, p + at + 1 + nl + 16, comp)) return GF_EFORMAT;
+        if (gf_i_inflate(&r->zs, r->ckpt.data + out, raw, p + at + 1 + nl + 16, comp)) return GF_EFORMAT;
         if (i < max) {
             items[i].name = name;
             items[i].data = r->ckpt.data + out;
@@ -698,7 +698,7 @@ static int load_index_from_end(gf_reader *r, off_t size)
         if (cnt == frames && raw == cnt * GF_INDEX_ENTRY_LEN && raw <= (len - 16) * GF_MAX_INFLATE_RATIO + 64) {
             unsigned char *ent = malloc(raw + 1);
             index_entry *ix = malloc(cnt * sizeof *ix + 1);
-            if (ent && ix && !gf_i_inflate(ent, raw, pl + 16, len - 16)) {
+            if (ent && ix && !gf_i_inflate(&r->zs, ent, raw, pl + 16, len - 16)) {
                 for (uint64_t i = 0; i < cnt; i++) {
                     const unsigned char *q = ent + i * GF_INDEX_ENTRY_LEN;
                     ix[i].offset = gf_i_get64(q);
@@ -786,6 +786,8 @@ static int ensure_index(gf_reader *r)
     if (!rc && r->nindex > 0 && (!entry_valid(r, &r->index[0]) || !entry_valid(r, &r->index[r->nindex - 1])))
         rc = GF_EFORMAT;
     if (rc) rc = rebuild_index(r);
+    /* back to where reading was, whatever the index search touched */
+    if (fseeko(r->fp, (off_t)r->offset, SEEK_SET)) return GF_ESYS;
     if (rc) return rc;
     r->index_file = (int)r->cur;
     return GF_OK;

@@ -34,6 +34,7 @@ struct gf_writer {
     int force_key;
     int substrate_done;
     int err;
+    gf_i_zs zs;
 };
 
 void gf_write_opts_default(gf_write_opts *o)
@@ -132,7 +133,7 @@ int gf_writer_open(gf_writer **wp, int fd, const char *name, const gf_scene *sce
         gf_i_put64(pre, tlen);
         w->payload.len = 0;
         rc = gf_i_buf_append(&w->payload, pre, 8);
-        if (!rc) rc = gf_i_deflate(&w->payload, text, tlen, opts->level);
+        if (!rc) rc = gf_i_deflate(&w->zs, &w->payload, text, tlen, opts->level);
         if (!rc) rc = emit_record(w, GF_REC_SCENE, w->payload.data, w->payload.len);
     }
     free(text);
@@ -168,7 +169,7 @@ int gf_writer_put_substrate(gf_writer *w, uint32_t n, const double *xy)
         gf_i_put32(pre + 4, 0);
         w->payload.len = 0;
         rc = gf_i_buf_append(&w->payload, pre, 8);
-        if (!rc) rc = gf_i_deflate(&w->payload, w->body.data, m * 8, w->opts.level);
+        if (!rc) rc = gf_i_deflate(&w->zs, &w->payload, w->body.data, m * 8, w->opts.level);
         if (!rc) rc = emit_record(w, GF_REC_SUBSTRATE, w->payload.data, w->payload.len);
     }
     free(stage);
@@ -229,7 +230,7 @@ int gf_writer_put_frame(gf_writer *w, const gf_frame *f)
         rc = gf_i_buf_reserve(&w->payload, at + GF_BLOCKHDR_LEN);
         if (rc) break;
         w->payload.len += GF_BLOCKHDR_LEN;
-        rc = gf_i_deflate(&w->payload, w->body.data, w->body.len, w->opts.level);
+        rc = gf_i_deflate(&w->zs, &w->payload, w->body.data, w->body.len, w->opts.level);
         if (rc) break;
         size_t comp = w->payload.len - at - GF_BLOCKHDR_LEN;
         if (w->body.len > UINT32_MAX || comp > UINT32_MAX) {
@@ -318,7 +319,7 @@ int gf_writer_put_checkpoint(gf_writer *w, double time, uint64_t step, const gf_
         memcpy(ih + 1, items[i].name, nl);
         size_t at = w->payload.len + 1 + nl;
         rc = gf_i_buf_append(&w->payload, ih, 1 + nl + 16);
-        if (!rc) rc = gf_i_deflate(&w->payload, items[i].data, items[i].size, w->opts.level);
+        if (!rc) rc = gf_i_deflate(&w->zs, &w->payload, items[i].data, items[i].size, w->opts.level);
         if (!rc) {
             gf_i_put64(w->payload.data + at, items[i].size);
             gf_i_put64(w->payload.data + at + 8, w->payload.len - at - 16);
@@ -384,7 +385,7 @@ int gf_writer_close(gf_writer *w)
         gf_i_put64(pre + 8, w->index.len);
         w->payload.len = 0;
         rc = gf_i_buf_append(&w->payload, pre, sizeof pre);
-        if (!rc) rc = gf_i_deflate(&w->payload, w->index.data, w->index.len, w->opts.level);
+        if (!rc) rc = gf_i_deflate(&w->zs, &w->payload, w->index.data, w->index.len, w->opts.level);
         if (!rc) rc = emit_record(w, GF_REC_INDEX, w->payload.data, w->payload.len);
     }
     if (!rc) {
@@ -410,6 +411,7 @@ void gf_writer_abandon(gf_writer *w)
     gf_i_buf_free(&w->payload);
     gf_i_buf_free(&w->body);
     gf_i_buf_free(&w->index);
+    gf_i_zs_end(&w->zs);
     for (int s = 0; s < 2; s++)
         for (int k = 0; k < GF_NFIELDS; k++) free(w->q[s][k]);
     free(w);

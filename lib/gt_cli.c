@@ -57,6 +57,11 @@ static void reader_message(gf_reader *r, int rc)
     gf_reader_where(r, &file, &rec, &off);
     const char *detail = gf_reader_detail(r);
     int e = errno;
+    if (rc == GF_ESYS && rec == 0 && off == 0) {
+        /* the file could not be opened or its header read: no record to name */
+        fprintf(stderr, "%s: %s: %s\n", prog_name, file, strerror(e));
+        return;
+    }
     fprintf(stderr, "%s: %s: record %llu at byte %llu: %s", prog_name, file,
             (unsigned long long)rec, (unsigned long long)off, gf_strerror(rc));
     if (detail && *detail) fprintf(stderr, " (%s)", detail);
@@ -317,6 +322,16 @@ long gt_int(const gt_opts *o, const char *key, long lo, long hi)
     return l;
 }
 
+/* The temporary file of the output being written, removed at exit unless it
+ * was committed: a gt_die between gt_output_open and gt_output_commit must
+ * not leave a half-written file behind. */
+static const char *pending_tmp;
+
+static void remove_pending(void)
+{
+    if (pending_tmp) unlink(pending_tmp);
+}
+
 void gt_output_open(gt_output *out, const char *path, int binary)
 {
     memset(out, 0, sizeof *out);
@@ -334,6 +349,9 @@ void gt_output_open(gt_output *out, const char *path, int binary)
     snprintf(out->tmp, len, "%s.tmpXXXXXX", path);
     out->fd = mkstemp(out->tmp);
     if (out->fd < 0) gt_die("cannot create %s: %s", out->tmp, strerror(errno));
+    static int registered;
+    if (!registered && !atexit(remove_pending)) registered = 1;
+    pending_tmp = out->tmp;
     fchmod(out->fd, 0644 & ~(mode_t)0);
 }
 
@@ -357,6 +375,7 @@ void gt_output_commit(gt_output *out)
         gt_output_abort(out);
         gt_die("cannot move output into place as %s: %s", out->path, strerror(e));
     }
+    if (pending_tmp == out->tmp) pending_tmp = NULL;
     free(out->tmp);
     free(out->path);
     out->tmp = out->path = NULL;
@@ -367,6 +386,7 @@ void gt_output_abort(gt_output *out)
     if (!out->path) return;
     if (out->fd >= 0) close(out->fd);
     unlink(out->tmp);
+    if (pending_tmp == out->tmp) pending_tmp = NULL;
     free(out->tmp);
     free(out->path);
     out->tmp = out->path = NULL;

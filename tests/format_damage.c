@@ -171,7 +171,9 @@ static void test_version(void)
 static void test_absurd(void)
 {
     struct rlimit lim = {512u << 20, 512u << 20};
+#ifndef __SANITIZE_ADDRESS__ /* AddressSanitizer reserves terabytes of address space */
     setrlimit(RLIMIT_AS, &lim); /* any attempt to allocate the claimed sizes fails the test */
+#endif
     int first_frame = 0;
     while (rec_type[first_frame] != GF_REC_FRAME) first_frame++;
     size_t head = rec_start[first_frame];
@@ -211,7 +213,6 @@ static void test_absurd(void)
     ok(rc == GF_ETRUNC, "a header claiming 3 GB with 100 bytes present is a truncation, not an allocation: %s",
        gf_strerror(rc));
     free(buf);
-    lim.rlim_cur = lim.rlim_max = RLIM_INFINITY;
 }
 
 int main(void)

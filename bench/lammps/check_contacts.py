@@ -121,4 +121,4 @@ w, got, res = compare("head-on grain-grain, e_n = 1", "ss", [2 - R - gap, 2, 0.3
                       [2 + R + gap, 2, 0.377, -50, 0, 0, 0, 0, 0], en=1.0)
 print("   restitution LAMMPS %.12f" % (-(got[0] - (-got[0])) / 100.0)); worst = max(worst, w)
 print("WORST LAMMPS vs ref-lammps relative difference: %.2e" % worst)
-sys.exit(0 if worst < 1e-6 else 1)
+sys.exit(0 if worst < 1e-9 else 1)

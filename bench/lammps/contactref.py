@@ -76,7 +76,7 @@ def collide(kind, x1, v1, w1, x2=None, v2=None, w2=None, en=0.36, mu=0.25,
     meff = m / 2 if kind == 'ss' else m
     k, g = consts(meff, en)
     mt = m / 7 if kind == 'ss' else m / 3.5   # tangential effective mass
-    etat = 1e6 * mt / dt if treg is None else treg * mt / dt
+    etat = 1e3 * mt / dt if treg is None else treg * mt / dt
     p = dict(k=k, g=g, mu=mu, etat=etat)
     x2 = x2 or [0.0] * 3; v2 = v2 or [0.0] * 3; w2 = w2 or [0.0] * 3
     free2 = kind == 'ss'

@@ -1,0 +1,758 @@
+/* gframe -- inspect, check, convert and repair granular frame streams.
+ *
+ *   gframe info    what a stream holds: scene, history, fields, sizes
+ *   gframe verify  check every CRC, decode everything, check the end record
+ *   gframe cat     concatenate, cut a time window, thin, drop fields, re-encode
+ *   gframe dump    text columns for awk and gnuplot (or the substrate)
+ *   gframe pack    the reverse of dump: text to stream
+ *   gframe xyz     extended XYZ for OVITO or VMD
+ *   gframe recover write the good part of a damaged stream with a proper end
+ *
+ * All the format knowledge is in libgframe; this file only moves frames
+ * between the library and the user.
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "gframe.h"
+#include "gtool.h"
+
+#define WINDOW_PARAMS                                                                          \
+    {"from", GT_NUM, NULL, "s", "first frame time to use (default: the first)", 0},            \
+    {"to", GT_NUM, NULL, "s", "last frame time to use (default: the last)", 0},                 \
+    {"every", GT_INT, "1", "", "keep every k-th frame of the window", 0}
+
+#define ENCODE_PARAMS                                                                          \
+    {"encoding", GT_STR, "quant", "", "f64, f32 or quant, or per field: pos=quant,vel=f32", 0}, \
+    {"quantum-pos", GT_NUM, "1e-7", "cm", "position step of the quant encoding", 0},             \
+    {"quantum-vel", GT_NUM, "1e-6", "cm/s", "velocity step of the quant encoding", 0},           \
+    {"quantum-omega", GT_NUM, "1e-5", "rad/s", "angular velocity step of the quant encoding", 0}, \
+    {"key-interval", GT_INT, "100", "frames", "a key frame (no delta coding) every this many", 0}, \
+    {"level", GT_INT, "6", "", "deflate level, 1 (fast) to 9 (small)", 0}
+
+static const gt_param info_params[] = {{NULL}};
+static const gt_param verify_params[] = {
+    {"quiet", GT_FLAG, NULL, "", "print nothing; the exit status says", 'q'}, {NULL}};
+static const gt_param cat_params[] = {
+    {"output", GT_STR, "-", "", "output stream file", 'o'},
+    {"fields", GT_STR, "all", "", "fields to keep: pos, vel, omega, comma-separated, or all", 0},
+    WINDOW_PARAMS, ENCODE_PARAMS, {NULL}};
+static const gt_param dump_params[] = {
+    {"output", GT_STR, "-", "", "output text file", 'o'},
+    {"fields", GT_STR, "all", "", "fields to print: pos, vel, omega, or all", 0},
+    {"particle", GT_INT, NULL, "", "print only this grain (0-based id)", 0},
+    {"substrate", GT_FLAG, NULL, "", "print the scatterer centres (columns k x y) instead", 0},
+    WINDOW_PARAMS, {NULL}};
+static const gt_param pack_params[] = {
+    {"output", GT_STR, "-", "", "output stream file", 'o'},
+    {"scene", GT_STR, NULL, "", "file of `key = value` scene lines added to those of the text", 0},
+    {"substrate", GT_STR, NULL, "", "text file of scatterer centres, `x y` per line", 0},
+    ENCODE_PARAMS, {NULL}};
+static const gt_param xyz_params[] = {
+    {"output", GT_STR, "-", "", "output text file", 'o'},
+    {"unwrapped", GT_FLAG, NULL, "", "keep unwrapped positions (default: wrap into the box)", 0},
+    {"substrate", GT_FLAG, NULL, "", "add the scatterers to every frame as species S", 0},
+    WINDOW_PARAMS, {NULL}};
+static const gt_param recover_params[] = {
+    {"output", GT_STR, NULL, "", "output stream file (required)", 'o'}, {NULL}};
+
+static const char *about_common =
+    "Reads the files given, in order, as one trajectory; no file or '-' means standard input.";
+
+static const struct sub {
+    const char *name;
+    gt_tool tool;
+    int (*run)(gt_opts *o, int argc, char **argv);
+} *current;
+
+/* ---- shared pieces ----------------------------------------------------- */
+
+typedef struct {
+    double from, to;
+    long every;
+    int have_from, have_to;
+    long seen;
+} window;
+
+static void window_from_opts(window *w, const gt_opts *o)
+{
+    memset(w, 0, sizeof *w);
+    w->have_from = gt_str(o, "from") != NULL;
+    w->have_to = gt_str(o, "to") != NULL;
+    w->from = w->have_from ? gt_num(o, "from", -INFINITY, INFINITY) : -INFINITY;
+    w->to = w->have_to ? gt_num(o, "to", -INFINITY, INFINITY) : INFINITY;
+    w->every = gt_int(o, "every", 1, 1000000000);
+    if (w->from > w->to) gt_usage("--from %g is after --to %g", w->from, w->to);
+}
+
+/* Next frame of the window: GF_OK, GF_END, or an error (the tool then dies). */
+static int window_next(gf_reader *r, window *w, gf_frame *f)
+{
+    if (w->seen == 0 && w->have_from) {
+        int rc = gf_reader_seek_time(r, w->from);
+        if (rc) return rc;
+    }
+    for (;;) {
+        int rc = gf_reader_next_frame(r, f);
+        if (rc) return rc;
+        double slack = 1e-9 * fmax(1, fabs(w->to));
+        if (f->time > w->to + slack) {
+            /* the rest lies outside: still read to the end so damage is seen */
+            gf_reader_want(r, 0);
+            gf_frame g;
+            while ((rc = gf_reader_next_frame(r, &g)) == GF_OK) {}
+            return rc;
+        }
+        if (w->seen++ % w->every == 0) return GF_OK;
+    }
+}
+
+static FILE *open_text_output(const char *path, gt_output *out)
+{
+    gt_output_open(out, path, 0);
+    FILE *f = out->path ? fdopen(out->fd, "w") : stdout;
+    if (!f) gt_die("%s: %s", path, strerror(errno));
+    return f;
+}
+
+static void close_text_output(FILE *f, gt_output *out)
+{
+    if (!out->path) {
+        gt_close_stdout();
+        return;
+    }
+    if (fflush(f) || ferror(f)) {
+        int e = errno;
+        gt_output_abort(out);
+        gt_die("%s: %s", out->path ? out->path : "output", strerror(e));
+    }
+    int fd = dup(out->fd);
+    fclose(f); /* closes out->fd; keep a duplicate for the commit's fsync */
+    out->fd = fd;
+    gt_output_commit(out);
+}
+
+/* Writer over an output, with the input scene plus our history line. */
+static gf_writer *open_writer(gt_output *out, const gt_opts *o, const gf_scene *scene, int argc, char **argv,
+                              const gf_write_opts *wo)
+{
+    gf_scene *s = gf_scene_dup(scene);
+    if (!s || gf_scene_add_history(s, "gframe", GT_VERSION, argc, argv)) gt_die("out of memory");
+    gf_writer *w;
+    int rc = gf_writer_open(&w, out->fd, out->path ? out->path : "(stdout)", s, wo);
+    gf_scene_free(s);
+    if (rc) {
+        gt_output_abort(out);
+        gt_die("%s: %s", out->path ? out->path : "(stdout)", gf_strerror(rc));
+    }
+    (void)o;
+    return w;
+}
+
+static void writer_failed(gf_writer *w, gt_output *out, int rc)
+{
+    if (w) gf_writer_abandon(w);
+    gt_output_abort(out);
+    if (rc == GF_EPIPE) exit(GT_EXIT_OK); /* our reader stopped early: end quietly */
+    gt_die("%s: %s%s%s", out->path ? out->path : "(stdout)", gf_strerror(rc), rc == GF_ESYS ? ": " : "",
+           rc == GF_ESYS ? strerror(errno) : "");
+}
+
+static void finish_writer(gf_writer *w, gt_output *out)
+{
+    int rc = gf_writer_close(w);
+    if (rc) writer_failed(NULL, out, rc);
+    gt_output_commit(out);
+}
+
+/* ---- info -------------------------------------------------------------- */
+
+static int run_info(gt_opts *o, int argc, char **argv)
+{
+    (void)argc, (void)argv;
+    gf_reader *r = gt_open_inputs(o->args, o->nargs);
+    gf_reader_want(r, 0); /* count and check CRCs; inflate nothing */
+    const gf_scene *s = gf_reader_scene(r);
+    unsigned major, minor;
+    gf_reader_version(r, &major, &minor);
+    double t0 = NAN, t1 = NAN;
+    uint32_t n = 0;
+    gf_frame f;
+    int rc;
+    uint64_t frames = 0;
+    while ((rc = gf_reader_next_frame(r, &f)) == GF_OK) {
+        if (!frames) t0 = f.time;
+        t1 = f.time;
+        n = f.n;
+        frames++;
+    }
+    printf("files: %d\nformat: %u.%u\nscene:\n", o->nargs ? o->nargs : 1, major, minor);
+    for (size_t i = 0; i < gf_scene_count(s); i++) printf("  %s = %s\n", gf_scene_key(s, i), gf_scene_value(s, i));
+    printf("history:\n");
+    for (size_t i = 0; i < gf_scene_history_count(s); i++) printf("  %s\n", gf_scene_history(s, i));
+    printf("substrate: %u scatterers\n", gf_reader_substrate(r, NULL));
+    printf("particles: %u\n", n);
+    gf_reader_stats st;
+    gf_reader_get_stats(r, &st);
+    printf("frames: %llu", (unsigned long long)frames);
+    if (frames) printf(" (t = %.9g .. %.9g s", t0, t1);
+    if (frames > 1) printf(", every %.6g s", (t1 - t0) / (double)(frames - 1));
+    if (frames) printf(")");
+    printf("\ncheckpoints: %llu\n", (unsigned long long)st.checkpoints);
+    uint64_t stored = 0, raw = 0;
+    printf("fields:\n");
+    for (int k = 0; k < GF_NFIELDS; k++) {
+        if (st.encoding[k] < 0) continue;
+        stored += st.stored_bytes[k];
+        raw += st.raw_bytes[k];
+        double pf = frames && n ? (double)st.stored_bytes[k] / ((double)frames * n) : 0;
+        printf("  %-6s %-5s", gf_field_name(k), gf_encoding_name(st.encoding[k]));
+        if (st.encoding[k] == GF_ENC_QUANT) printf(" quantum %-8g", st.quantum[k]);
+        else printf("                 ");
+        printf(" %8.3f bytes per particle-frame, ratio %.2f to f64\n", pf,
+               st.stored_bytes[k] ? (double)st.raw_bytes[k] / (double)st.stored_bytes[k] : 0);
+    }
+    if (frames && n)
+        printf("frame data: %llu bytes, %.3f bytes per particle-frame, ratio %.2f to f64\n",
+               (unsigned long long)stored, (double)stored / ((double)frames * n), stored ? (double)raw / (double)stored : 0);
+    printf("end record: %s\nindex: %s\n", rc == GF_END ? "present" : "MISSING", st.has_index ? "present" : "absent");
+    if (rc != GF_END) gt_die_reader(r, rc);
+    gf_reader_close(r);
+    gt_close_stdout();
+    return 0;
+}
+
+/* ---- verify ------------------------------------------------------------ */
+
+static int run_verify(gt_opts *o, int argc, char **argv)
+{
+    (void)argc, (void)argv;
+    int quiet = gt_flag(o, "quiet");
+    gf_reader *r = NULL;
+    static const char *dash[] = {"-"};
+    const char *const *paths = o->nargs ? (const char *const *)o->args : dash;
+    size_t np = o->nargs ? (size_t)o->nargs : 1;
+    int rc = gf_reader_open(&r, paths, np);
+    uint64_t frames = 0;
+    gf_frame f;
+    while (!rc && (rc = gf_reader_next_frame(r, &f)) == GF_OK) frames++;
+    if (rc != GF_END) {
+        if (!quiet) {
+            if (r) gt_warn_reader(r, rc);
+            else gt_warn("%s", gf_strerror(rc));
+        }
+        gf_reader_close(r);
+        return GT_EXIT_DATA;
+    }
+    gf_reader_stats st;
+    gf_reader_get_stats(r, &st);
+    if (!quiet)
+        printf("ok: %zu file%s, %llu records, %llu frames, %llu checkpoints, every CRC and the end record%s good\n",
+               np, np > 1 ? "s" : "", (unsigned long long)st.records, (unsigned long long)frames,
+               (unsigned long long)st.checkpoints, np > 1 ? "s" : "");
+    gf_reader_close(r);
+    if (!quiet) gt_close_stdout();
+    return 0;
+}
+
+/* ---- cat --------------------------------------------------------------- */
+
+static int run_cat(gt_opts *o, int argc, char **argv)
+{
+    unsigned fields;
+    if (gf_fields_from_list(gt_str(o, "fields"), &fields)) gt_usage("--fields: unknown field in '%s'", gt_str(o, "fields"));
+    window win;
+    window_from_opts(&win, o);
+    gf_write_opts wo;
+    gt_write_opts(o, &wo);
+    gf_reader *r = gt_open_inputs(o->args, o->nargs);
+    gf_reader_want(r, fields);
+    gt_output out;
+    gt_output_open(&out, gt_str(o, "output"), 1);
+    gf_writer *w = open_writer(&out, o, gf_reader_scene(r), argc, argv, &wo);
+    const double *xy;
+    uint32_t ns = gf_reader_substrate(r, &xy);
+    int rc = ns ? gf_writer_put_substrate(w, ns, xy) : GF_OK;
+    if (rc) writer_failed(w, &out, rc);
+    gf_frame f;
+    while ((rc = window_next(r, &win, &f)) == GF_OK) {
+        f.fields &= fields;
+        rc = gf_writer_put_frame(w, &f);
+        if (rc) writer_failed(w, &out, rc);
+    }
+    if (rc != GF_END) {
+        gf_writer_abandon(w);
+        gt_output_abort(&out);
+        gt_die_reader(r, rc);
+    }
+    finish_writer(w, &out);
+    gf_reader_close(r);
+    return 0;
+}
+
+/* ---- dump -------------------------------------------------------------- */
+
+static void print_header(FILE *out, const gf_scene *s, const char *what)
+{
+    fprintf(out, "# gframe dump (granular %s): %s\n", GT_VERSION, what);
+    for (size_t i = 0; i < gf_scene_count(s); i++) fprintf(out, "# %s = %s\n", gf_scene_key(s, i), gf_scene_value(s, i));
+    for (size_t i = 0; i < gf_scene_history_count(s); i++) fprintf(out, "# history: %s\n", gf_scene_history(s, i));
+}
+
+static const char *const column_names[GF_NFIELDS] = {" x y z", " vx vy vz", " wx wy wz"};
+static const char *const column_units[GF_NFIELDS] = {" (cm)", " (cm/s)", " (rad/s)"};
+
+static void print_columns(FILE *out, unsigned fields)
+{
+    fprintf(out, "# columns: t id");
+    for (int k = 0; k < GF_NFIELDS; k++)
+        if (fields & GF_FIELD_BIT(k)) fputs(column_names[k], out);
+    fprintf(out, "\n# units: t (s)");
+    for (int k = 0; k < GF_NFIELDS; k++)
+        if (fields & GF_FIELD_BIT(k)) fputs(column_units[k], out);
+    fputc('\n', out);
+}
+
+static int run_dump(gt_opts *o, int argc, char **argv)
+{
+    (void)argc, (void)argv;
+    unsigned fields;
+    if (gf_fields_from_list(gt_str(o, "fields"), &fields)) gt_usage("--fields: unknown field in '%s'", gt_str(o, "fields"));
+    window win;
+    window_from_opts(&win, o);
+    long only = gt_str(o, "particle") ? gt_int(o, "particle", 0, GF_MAX_PARTICLES - 1) : -1;
+    gf_reader *r = gt_open_inputs(o->args, o->nargs);
+    gt_output out;
+    FILE *fp = open_text_output(gt_str(o, "output"), &out);
+    if (gt_flag(o, "substrate")) {
+        const double *xy;
+        uint32_t ns = gf_reader_substrate(r, &xy);
+        if (!ns) gt_die("%s: the stream has no substrate", o->nargs ? o->args[0] : "(stdin)");
+        print_header(fp, gf_reader_scene(r), "scatterer centres");
+        fprintf(fp, "# columns: k x y (cm)\n");
+        for (uint32_t k = 0; k < ns; k++) fprintf(fp, "%u %.17g %.17g\n", k, xy[2 * k], xy[2 * k + 1]);
+        close_text_output(fp, &out);
+        gf_reader_close(r);
+        return 0;
+    }
+    gf_reader_want(r, fields);
+    print_header(fp, gf_reader_scene(r), "frames");
+    /* "all" means every field the stream holds: known at the first frame */
+    int all = !strcmp(gt_str(o, "fields"), "all");
+    if (!all) print_columns(fp, fields);
+    gf_frame f;
+    int rc;
+    int checked = 0;
+    while ((rc = window_next(r, &win, &f)) == GF_OK) {
+        if (!checked) {
+            if (only >= (long)f.n) gt_die("--particle %ld: the stream has %u grains", only, f.n);
+            if (all) fields &= f.fields;
+            if ((f.fields & fields) != fields) gt_die("the stream lacks some of the fields asked for");
+            if (all) print_columns(fp, fields);
+            checked = 1;
+        }
+        uint32_t lo = only >= 0 ? (uint32_t)only : 0, hi = only >= 0 ? (uint32_t)only + 1 : f.n;
+        for (uint32_t i = lo; i < hi; i++) {
+            fprintf(fp, "%.17g %u", f.time, i);
+            for (int k = 0; k < GF_NFIELDS; k++)
+                if (fields & GF_FIELD_BIT(k))
+                    fprintf(fp, " %.17g %.17g %.17g", f.data[k][3 * i], f.data[k][3 * i + 1], f.data[k][3 * i + 2]);
+            fputc('\n', fp);
+        }
+        if (ferror(fp)) break;
+    }
+    if (rc != GF_END && rc != GF_OK) {
+        gt_output_abort(&out);
+        gt_die_reader(r, rc);
+    }
+    if (all && !checked) print_columns(fp, fields);
+    close_text_output(fp, &out);
+    gf_reader_close(r);
+    return 0;
+}
+
+/* ---- pack -------------------------------------------------------------- */
+
+/* One text line split into numbers; returns how many. */
+static int split_numbers(char *line, double *v, int max, int *bad)
+{
+    int n = 0;
+    char *p = line;
+    *bad = 0;
+    for (;;) {
+        while (isspace((unsigned char)*p)) p++;
+        if (!*p) break;
+        char *end;
+        errno = 0;
+        double d = strtod(p, &end);
+        if (end == p || (!isspace((unsigned char)*end) && *end) || errno == ERANGE || !isfinite(d)) {
+            *bad = 1;
+            return n;
+        }
+        if (n < max) v[n] = d;
+        n++;
+        p = end;
+    }
+    return n;
+}
+
+static int is_scene_line(const char *s, char *key, size_t keylen, const char **value)
+{
+    /* "# key = value" with a plain key */
+    const char *p = s + 1;
+    while (*p == ' ' || *p == '\t') p++;
+    const char *k = p;
+    while (isalnum((unsigned char)*p) || *p == '_' || *p == '-' || *p == '.') p++;
+    if (p == k || (size_t)(p - k) >= keylen) return 0;
+    const char *ke = p;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p != '=') return 0;
+    p++;
+    while (*p == ' ' || *p == '\t') p++;
+    memcpy(key, k, (size_t)(ke - k));
+    key[ke - k] = 0;
+    *value = p;
+    return 1;
+}
+
+typedef struct {
+    double *v[GF_NFIELDS];
+    size_t cap, n;
+} pack_frame;
+
+static void pack_grow(pack_frame *pf, size_t n)
+{
+    if (n <= pf->cap) return;
+    size_t c = pf->cap ? pf->cap * 2 : 1024;
+    while (c < n) c *= 2;
+    for (int k = 0; k < GF_NFIELDS; k++) {
+        pf->v[k] = realloc(pf->v[k], c * 3 * sizeof(double));
+        if (!pf->v[k]) gt_die("out of memory");
+    }
+    pf->cap = c;
+}
+
+static int run_pack(gt_opts *o, int argc, char **argv)
+{
+    if (o->nargs > 1) gt_usage("pack reads one text file (or standard input)");
+    const char *inpath = o->nargs ? o->args[0] : "-";
+    FILE *in = strcmp(inpath, "-") ? fopen(inpath, "r") : stdin;
+    if (!in) gt_die("%s: %s", inpath, strerror(errno));
+    const char *inname = strcmp(inpath, "-") ? inpath : "(stdin)";
+    gf_write_opts wo;
+    gt_write_opts(o, &wo);
+    gf_scene *scene = gf_scene_new();
+    if (!scene) gt_die("out of memory");
+    if (gt_str(o, "scene")) {
+        FILE *sf = fopen(gt_str(o, "scene"), "r");
+        if (!sf) gt_die("%s: %s", gt_str(o, "scene"), strerror(errno));
+        char *text = NULL;
+        size_t cap = 0, len = 0;
+        char buf[4096];
+        size_t k;
+        while ((k = fread(buf, 1, sizeof buf, sf)) > 0) {
+            if (len + k + 1 > cap) {
+                cap = (len + k + 1) * 2;
+                text = realloc(text, cap);
+                if (!text) gt_die("out of memory");
+            }
+            memcpy(text + len, buf, k);
+            len += k;
+        }
+        fclose(sf);
+        int line = 0;
+        if (gf_scene_from_text(scene, text ? text : "", len, &line))
+            gt_die("%s:%d: expected 'key = value'", gt_str(o, "scene"), line);
+        free(text);
+    }
+    /* Header: scene lines and the columns line. */
+    char *line = NULL;
+    size_t linecap = 0;
+    ssize_t ll;
+    long lineno = 0;
+    unsigned fields = 0;
+    int ncols = 0;
+    while ((ll = getline(&line, &linecap, in)) >= 0) {
+        lineno++;
+        if (line[0] != '#') break;
+        char key[128];
+        const char *value;
+        line[strcspn(line, "\r\n")] = 0;
+        if (!strncmp(line, "# columns:", 10)) {
+            /* which fields the numbers hold */
+            char *c = line + 10;
+            char *tok = strtok(c, " \t");
+            int pos = 0;
+            const char *expect[] = {"t", "id"};
+            for (; tok; tok = strtok(NULL, " \t"), pos++) {
+                if (pos < 2) {
+                    if (strcmp(tok, expect[pos])) gt_die("%s:%ld: columns must start with 't id'", inname, lineno);
+                    continue;
+                }
+                int k = -1;
+                if (!strcmp(tok, "x")) k = GF_POS;
+                else if (!strcmp(tok, "vx")) k = GF_VEL;
+                else if (!strcmp(tok, "wx")) k = GF_OMEGA;
+                else if (!strcmp(tok, "y") || !strcmp(tok, "z") || !strcmp(tok, "vy") || !strcmp(tok, "vz") ||
+                         !strcmp(tok, "wy") || !strcmp(tok, "wz"))
+                    continue;
+                else gt_die("%s:%ld: unknown column '%s'", inname, lineno, tok);
+                if (fields & GF_FIELD_BIT(k)) gt_die("%s:%ld: column '%s' twice", inname, lineno, tok);
+                fields |= GF_FIELD_BIT(k);
+            }
+            ncols = 2;
+            for (int k = 0; k < GF_NFIELDS; k++) ncols += (fields & GF_FIELD_BIT(k)) ? 3 : 0;
+        } else if (!strncmp(line, "# history:", 10)) {
+            /* carried over by scene text parsing */
+            const char *h = line + 2;
+            if (gf_scene_from_text(scene, h, strlen(h), NULL)) gt_die("out of memory");
+        } else if (is_scene_line(line, key, sizeof key, &value)) {
+            if (!gf_scene_get(scene, key) && gf_scene_set(scene, key, value))
+                gt_die("%s:%ld: bad scene line", inname, lineno);
+        }
+    }
+    if (!ncols) gt_die("%s: no '# columns: t id x y z ...' header line", inname);
+    if (gf_scene_add_history(scene, "gframe", GT_VERSION, argc, argv)) gt_die("out of memory");
+
+    double *sub = NULL;
+    size_t nsub = 0, subcap = 0;
+    if (gt_str(o, "substrate")) {
+        const char *sp = gt_str(o, "substrate");
+        FILE *sf = fopen(sp, "r");
+        if (!sf) gt_die("%s: %s", sp, strerror(errno));
+        char *sl = NULL;
+        size_t scap = 0;
+        long sn = 0;
+        while (getline(&sl, &scap, sf) >= 0) {
+            sn++;
+            if (sl[0] == '#' || sl[strspn(sl, " \t\r\n")] == 0) continue;
+            double v[3];
+            int bad, k = split_numbers(sl, v, 3, &bad);
+            if (bad || (k != 2 && k != 3)) gt_die("%s:%ld: expected 'x y' or 'k x y'", sp, sn);
+            if (nsub == subcap) {
+                subcap = subcap ? 2 * subcap : 1024;
+                sub = realloc(sub, subcap * 2 * sizeof *sub);
+                if (!sub) gt_die("out of memory");
+            }
+            sub[2 * nsub] = v[k - 2];
+            sub[2 * nsub + 1] = v[k - 1];
+            nsub++;
+        }
+        free(sl);
+        fclose(sf);
+    }
+
+    gt_output out;
+    gt_output_open(&out, gt_str(o, "output"), 1);
+    gf_writer *w;
+    int rc = gf_writer_open(&w, out.fd, "out", scene, &wo);
+    if (rc) writer_failed(NULL, &out, rc);
+    if (nsub && (rc = gf_writer_put_substrate(w, (uint32_t)nsub, sub))) writer_failed(w, &out, rc);
+    pack_frame pf = {0};
+    double t = NAN;
+    long tline = 0; /* line of the frame's first grain, for messages */
+    size_t nper = 0; /* grains per frame, from the first */
+    uint64_t nframe = 0;
+    double v[2 + 3 * GF_NFIELDS];
+    int have_line = ll >= 0;
+    for (;;) {
+        int end = !have_line;
+        if (!end) {
+            if (line[0] == '#' || line[strspn(line, " \t\r\n")] == 0) goto next;
+            int bad, k = split_numbers(line, v, (int)(sizeof v / sizeof *v), &bad);
+            if (bad) gt_die("%s:%ld: not a number", inname, lineno);
+            if (k != ncols) gt_die("%s:%ld: expected %d columns, found %d", inname, lineno, ncols, k);
+            if (pf.n && v[0] != t) end = 1; /* frame complete */
+        }
+        if (end && pf.n) {
+            if (nper && pf.n != nper) gt_die("%s:%ld: frame at t = %.9g has %zu grains, the first had %zu", inname, tline, t, pf.n, nper);
+            nper = pf.n;
+            gf_frame fr = {.time = t, .step = nframe, .n = (uint32_t)pf.n, .fields = fields};
+            for (int k = 0; k < GF_NFIELDS; k++) fr.data[k] = pf.v[k];
+            rc = gf_writer_put_frame(w, &fr);
+            if (rc == GF_EINVAL) gt_die("%s:%ld: frame at t = %.9g: time goes back", inname, tline, t);
+            if (rc == GF_ERANGE) gt_die("%s:%ld: frame at t = %.9g: a value too large for the quant encoding (try --encoding f64)", inname, tline, t);
+            if (rc) writer_failed(w, &out, rc);
+            nframe++;
+            pf.n = 0;
+        }
+        if (!have_line) break;
+        if (pf.n == 0) {
+            t = v[0];
+            tline = lineno;
+        }
+        if (v[1] != (double)pf.n)
+            gt_die("%s:%ld: grain id %.17g where %zu was expected (ids run 0..N-1 in each frame)", inname, lineno, v[1], pf.n);
+        pack_grow(&pf, pf.n + 1);
+        int c = 2;
+        for (int k = 0; k < GF_NFIELDS; k++)
+            if (fields & GF_FIELD_BIT(k)) {
+                memcpy(&pf.v[k][3 * pf.n], &v[c], 3 * sizeof(double));
+                c += 3;
+            }
+        pf.n++;
+    next:
+        ll = getline(&line, &linecap, in);
+        lineno++;
+        have_line = ll >= 0;
+    }
+    if (ferror(in)) gt_die("%s: %s", inname, strerror(errno));
+    if (in != stdin) fclose(in);
+    finish_writer(w, &out);
+    for (int k = 0; k < GF_NFIELDS; k++) free(pf.v[k]);
+    free(line);
+    free(sub);
+    gf_scene_free(scene);
+    return 0;
+}
+
+/* ---- xyz --------------------------------------------------------------- */
+
+static double scene_num(const gf_scene *s, const char *key, double def)
+{
+    double v;
+    return gf_scene_get_double(s, key, &v) == GF_OK ? v : def;
+}
+
+static int run_xyz(gt_opts *o, int argc, char **argv)
+{
+    (void)argc, (void)argv;
+    window win;
+    window_from_opts(&win, o);
+    int unwrapped = gt_flag(o, "unwrapped"), with_sub = gt_flag(o, "substrate");
+    gf_reader *r = gt_open_inputs(o->args, o->nargs);
+    gf_reader_want(r, GF_FIELD_BIT(GF_POS) | GF_FIELD_BIT(GF_VEL));
+    const gf_scene *s = gf_reader_scene(r);
+    double L = scene_num(s, "L", NAN), h = scene_num(s, "gap", 1.0);
+    double rad = scene_num(s, "sigma", 0.44) / 2, srad = scene_num(s, "scatterer-diameter", 0.2) / 2;
+    if (!unwrapped && !(L > 0)) gt_die("the scene has no box side L to wrap into (use --unwrapped)");
+    const double *xy;
+    uint32_t ns = with_sub ? gf_reader_substrate(r, &xy) : 0;
+    gt_output out;
+    FILE *fp = open_text_output(gt_str(o, "output"), &out);
+    gf_frame f;
+    int rc;
+    while ((rc = window_next(r, &win, &f)) == GF_OK) {
+        int hv = (f.fields & GF_FIELD_BIT(GF_VEL)) != 0;
+        if (!(f.fields & GF_FIELD_BIT(GF_POS))) gt_die("the stream has no positions");
+        fprintf(fp, "%u\n", f.n + ns);
+        if (L > 0) fprintf(fp, "Lattice=\"%.9g 0 0 0 %.9g 0 0 0 %.9g\" pbc=\"T T F\" ", L, L, h);
+        fprintf(fp, "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 Time=%.17g\n", f.time);
+        for (uint32_t i = 0; i < f.n; i++) {
+            double x = f.data[GF_POS][3 * i], y = f.data[GF_POS][3 * i + 1];
+            if (!unwrapped) {
+                x -= L * floor(x / L);
+                y -= L * floor(y / L);
+            }
+            const double *vv = hv ? &f.data[GF_VEL][3 * i] : (const double[3]){0, 0, 0};
+            fprintf(fp, "G %.9g %.9g %.9g %.9g %.9g %.9g %.6g\n", x, y, f.data[GF_POS][3 * i + 2], vv[0], vv[1], vv[2], rad);
+        }
+        for (uint32_t k = 0; k < ns; k++) fprintf(fp, "S %.9g %.9g 0 0 0 0 %.6g\n", xy[2 * k], xy[2 * k + 1], srad);
+        if (ferror(fp)) break;
+    }
+    if (rc != GF_END && rc != GF_OK) {
+        gt_output_abort(&out);
+        gt_die_reader(r, rc);
+    }
+    close_text_output(fp, &out);
+    gf_reader_close(r);
+    return 0;
+}
+
+/* ---- recover ----------------------------------------------------------- */
+
+static int run_recover(gt_opts *o, int argc, char **argv)
+{
+    if (o->nargs != 1) gt_usage("recover reads exactly one stream file");
+    if (!gt_str(o, "output")) gt_usage("recover needs -o FILE for the good part");
+    gf_reader *r = NULL;
+    const char *paths[] = {o->args[0]};
+    int rc = gf_reader_open(&r, paths, 1);
+    if (rc) {
+        gt_warn_reader(r, rc);
+        gt_die("%s: nothing to recover: the damage is in the stream's header or scene", o->args[0]);
+    }
+    gf_write_opts wo;
+    gf_write_opts_default(&wo);
+    gt_output out;
+    gt_output_open(&out, gt_str(o, "output"), 1);
+    gf_writer *w = open_writer(&out, o, gf_reader_scene(r), argc, argv, &wo);
+    const double *xy;
+    uint32_t ns = gf_reader_substrate(r, &xy);
+    if (ns && (rc = gf_writer_put_substrate(w, ns, xy))) writer_failed(w, &out, rc);
+    uint32_t type;
+    const void *pl;
+    uint64_t len, frames = 0, ckpts = 0;
+    while ((rc = gf_reader_next_raw(r, &type, &pl, &len)) == GF_OK) {
+        if (type != GF_REC_FRAME && type != GF_REC_CHECKPOINT) continue;
+        int wrc = gf_writer_put_raw(w, type, pl, len);
+        if (wrc) writer_failed(w, &out, wrc);
+        frames += type == GF_REC_FRAME;
+        ckpts += type == GF_REC_CHECKPOINT;
+    }
+    if (rc != GF_END) {
+        gt_warn_reader(r, rc);
+        gt_warn("%s: kept %llu frames and %llu checkpoints before the damage", o->args[0],
+                (unsigned long long)frames, (unsigned long long)ckpts);
+    } else {
+        gt_warn("%s: no damage found; copied %llu frames", o->args[0], (unsigned long long)frames);
+    }
+    finish_writer(w, &out);
+    gf_reader_close(r);
+    return 0;
+}
+
+/* ---- main -------------------------------------------------------------- */
+
+static const struct sub subs[] = {
+    {"info", {"gframe info", "[FILE...]", "Show what a stream holds: scene, history, fields and encodings, frames, time span, sizes and compression.", info_params, 0}, run_info},
+    {"verify", {"gframe verify", "[-q] [FILE...]", "Check every CRC, decode every frame and check the end record. Exit status 0 when the stream is sound, 1 when it is damaged or truncated.", verify_params, 0}, run_verify},
+    {"cat", {"gframe cat", "[OPTION...] [FILE...]", "Concatenate streams (one trajectory), cut a time window, keep every k-th frame, drop fields, re-encode.", cat_params, 0}, run_cat},
+    {"dump", {"gframe dump", "[OPTION...] [FILE...]", "Print frames as text columns 't id x y z vx vy vz wx wy wz' (or the substrate) for awk and gnuplot.", dump_params, 0}, run_dump},
+    {"pack", {"gframe pack", "[OPTION...] [TEXT]", "Make a stream from text in the format gframe dump prints: '# key = value' scene lines, a '# columns:' line, then one line per grain per frame.", pack_params, 0}, run_pack},
+    {"xyz", {"gframe xyz", "[OPTION...] [FILE...]", "Write extended XYZ (OVITO, VMD): species G for grains, S for scatterers.", xyz_params, 0}, run_xyz},
+    {"recover", {"gframe recover", "-o OUT FILE", "Write every complete record before the damage in a damaged or truncated stream, with a proper index and end record.", recover_params, 0}, run_recover},
+};
+
+static void main_help(FILE *f)
+{
+    fprintf(f, "Usage: gframe COMMAND [OPTION...] [FILE...]\n\n"
+               "Inspect, check, convert and repair granular frame streams (gframe(5)).\n%s\n\nCommands:\n",
+            about_common);
+    for (size_t i = 0; i < sizeof subs / sizeof *subs; i++) fprintf(f, "  %-9s %s\n", subs[i].name, subs[i].tool.about);
+    fprintf(f, "\n'gframe COMMAND --help' shows a command's options.\n");
+}
+
+int main(int argc, char **argv)
+{
+    signal(SIGPIPE, SIG_IGN); /* a closed output is an error code, not a signal */
+    gt_set_prog("gframe");
+    if (argc < 2) {
+        main_help(stderr);
+        return GT_EXIT_USAGE;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+        main_help(stdout);
+        return 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("gframe (granular) %s, gframe format %d.%d\n", GT_VERSION, GF_VERSION_MAJOR, GF_VERSION_MINOR);
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof subs / sizeof *subs; i++)
+        if (!strcmp(argv[1], subs[i].name)) {
+            current = &subs[i];
+            gt_opts o;
+            gt_parse(&o, &subs[i].tool, argc - 1, argv + 1);
+            int rc = subs[i].run(&o, argc, argv);
+            gt_opts_free(&o);
+            return rc;
+        }
+    gt_usage("unknown command '%s'", argv[1]);
+}
