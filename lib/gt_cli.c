@@ -352,7 +352,9 @@ void gt_output_open(gt_output *out, const char *path, int binary)
     static int registered;
     if (!registered && !atexit(remove_pending)) registered = 1;
     pending_tmp = out->tmp;
-    fchmod(out->fd, 0644 & ~(mode_t)0);
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(out->fd, 0666 & ~mask); /* mkstemp made it 0600: give it the usual mode */
 }
 
 void gt_output_commit(gt_output *out)
@@ -420,7 +422,7 @@ gf_reader *gt_open_inputs(char **paths, int npaths)
 void gt_write_opts(const gt_opts *o, gf_write_opts *w)
 {
     gf_write_opts_default(w);
-    if (find_param(o->tool, "encoding", 8) >= 0) {
+    if (find_param(o->tool, "encoding", 8) >= 0 && gt_str(o, "encoding")) {
         const char *e = gt_str(o, "encoding");
         /* "quant" for all fields, or per field "pos=quant,vel=f32" */
         const char *p = e;
@@ -447,7 +449,7 @@ void gt_write_opts(const gt_opts *o, gf_write_opts *w)
     }
     static const char *const qkeys[GF_NFIELDS] = {"quantum-pos", "quantum-vel", "quantum-omega"};
     for (int f = 0; f < GF_NFIELDS; f++)
-        if (find_param(o->tool, qkeys[f], strlen(qkeys[f])) >= 0)
+        if (find_param(o->tool, qkeys[f], strlen(qkeys[f])) >= 0 && gt_str(o, qkeys[f]))
             w->quantum[f] = gt_num(o, qkeys[f], 1e-300, 1e6);
     if (find_param(o->tool, "key-interval", 12) >= 0)
         w->key_interval = (unsigned)gt_int(o, "key-interval", 1, 1000000);

@@ -170,8 +170,8 @@ static void test_version(void)
 /* A stream whose first frame record claims huge sizes with valid CRCs. */
 static void test_absurd(void)
 {
-    struct rlimit lim = {512u << 20, 512u << 20};
 #ifndef __SANITIZE_ADDRESS__ /* AddressSanitizer reserves terabytes of address space */
+    struct rlimit lim = {512u << 20, 512u << 20};
     setrlimit(RLIMIT_AS, &lim); /* any attempt to allocate the claimed sizes fails the test */
 #endif
     int first_frame = 0;

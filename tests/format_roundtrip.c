@@ -230,6 +230,7 @@ static void test_pipe(void)
             rc = gf_writer_put_frame(w, &fr);
         }
         rc = rc ? rc : gf_writer_close(w);
+        gf_scene_free(s);
         _exit(rc ? 1 : 0);
     }
     close(fds[1]);

@@ -42,7 +42,14 @@ static const gt_param verify_params[] = {
 static const gt_param cat_params[] = {
     {"output", GT_STR, "-", "", "output stream file", 'o'},
     {"fields", GT_STR, "all", "", "fields to keep: pos, vel, omega, comma-separated, or all", 0},
-    WINDOW_PARAMS, ENCODE_PARAMS, {NULL}};
+    WINDOW_PARAMS,
+    {"encoding", GT_STR, NULL, "", "f64, f32 or quant, or per field: pos=quant,vel=f32 (default: as the input)", 0},
+    {"quantum-pos", GT_NUM, NULL, "cm", "position step of the quant encoding (default: as the input, else 1e-7)", 0},
+    {"quantum-vel", GT_NUM, NULL, "cm/s", "velocity step of the quant encoding (default: as the input, else 1e-6)", 0},
+    {"quantum-omega", GT_NUM, NULL, "rad/s", "angular velocity step (default: as the input, else 1e-5)", 0},
+    {"key-interval", GT_INT, "100", "frames", "a key frame (no delta coding) every this many", 0},
+    {"level", GT_INT, "6", "", "deflate level, 1 (fast) to 9 (small)", 0},
+    {NULL}};
 static const gt_param dump_params[] = {
     {"output", GT_STR, "-", "", "output text file", 'o'},
     {"fields", GT_STR, "all", "", "fields to print: pos, vel, omega, or all", 0},
@@ -238,6 +245,8 @@ static int run_verify(gt_opts *o, int argc, char **argv)
     static const char *dash[] = {"-"};
     const char *const *paths = o->nargs ? (const char *const *)o->args : dash;
     size_t np = o->nargs ? (size_t)o->nargs : 1;
+    if (np == 1 && !strcmp(paths[0], "-") && isatty(0))
+        gt_usage("no input: give a stream file or pipe one into standard input");
     int rc = gf_reader_open(&r, paths, np);
     uint64_t frames = 0;
     gf_frame f;
@@ -275,13 +284,24 @@ static int run_cat(gt_opts *o, int argc, char **argv)
     gf_reader_want(r, fields);
     gt_output out;
     gt_output_open(&out, gt_str(o, "output"), 1);
+    /* Unless told otherwise, keep each field's encoding and quantum as the
+     * input has them: re-encoding is a choice, never a side effect. */
+    gf_frame f;
+    int rc = window_next(r, &win, &f);
+    gf_reader_stats st;
+    gf_reader_get_stats(r, &st);
+    static const char *const qkeys[GF_NFIELDS] = {"quantum-pos", "quantum-vel", "quantum-omega"};
+    for (int k = 0; k < GF_NFIELDS; k++) {
+        if (st.encoding[k] < 0) continue;
+        if (!gt_str(o, "encoding")) wo.encoding[k] = st.encoding[k];
+        if (!gt_str(o, qkeys[k]) && st.encoding[k] == GF_ENC_QUANT) wo.quantum[k] = st.quantum[k];
+    }
     gf_writer *w = open_writer(&out, o, gf_reader_scene(r), argc, argv, &wo);
     const double *xy;
     uint32_t ns = gf_reader_substrate(r, &xy);
-    int rc = ns ? gf_writer_put_substrate(w, ns, xy) : GF_OK;
-    if (rc) writer_failed(w, &out, rc);
-    gf_frame f;
-    while ((rc = window_next(r, &win, &f)) == GF_OK) {
+    int wrc = ns ? gf_writer_put_substrate(w, ns, xy) : GF_OK;
+    if (wrc) writer_failed(w, &out, wrc);
+    for (; rc == GF_OK; rc = window_next(r, &win, &f)) {
         f.fields &= fields;
         rc = gf_writer_put_frame(w, &f);
         if (rc) writer_failed(w, &out, rc);
@@ -485,26 +505,27 @@ static int run_pack(gt_opts *o, int argc, char **argv)
         const char *value;
         line[strcspn(line, "\r\n")] = 0;
         if (!strncmp(line, "# columns:", 10)) {
-            /* which fields the numbers hold */
-            char *c = line + 10;
-            char *tok = strtok(c, " \t");
-            int pos = 0;
-            const char *expect[] = {"t", "id"};
-            for (; tok; tok = strtok(NULL, " \t"), pos++) {
-                if (pos < 2) {
-                    if (strcmp(tok, expect[pos])) gt_die("%s:%ld: columns must start with 't id'", inname, lineno);
-                    continue;
-                }
-                int k = -1;
-                if (!strcmp(tok, "x")) k = GF_POS;
-                else if (!strcmp(tok, "vx")) k = GF_VEL;
-                else if (!strcmp(tok, "wx")) k = GF_OMEGA;
-                else if (!strcmp(tok, "y") || !strcmp(tok, "z") || !strcmp(tok, "vy") || !strcmp(tok, "vz") ||
-                         !strcmp(tok, "wy") || !strcmp(tok, "wz"))
-                    continue;
-                else gt_die("%s:%ld: unknown column '%s'", inname, lineno, tok);
-                if (fields & GF_FIELD_BIT(k)) gt_die("%s:%ld: column '%s' twice", inname, lineno, tok);
+            /* which fields the numbers hold: "t id", then whole triples in
+             * the order dump prints them */
+            static const char *const triple[GF_NFIELDS][3] = {{"x", "y", "z"}, {"vx", "vy", "vz"}, {"wx", "wy", "wz"}};
+            char *tok[2 + 3 * GF_NFIELDS + 1];
+            int nt = 0;
+            for (char *t = strtok(line + 10, " \t"); t; t = strtok(NULL, " \t")) {
+                if (nt == (int)(sizeof tok / sizeof *tok)) gt_die("%s:%ld: too many columns", inname, lineno);
+                tok[nt++] = t;
+            }
+            if (nt < 2 || strcmp(tok[0], "t") || strcmp(tok[1], "id"))
+                gt_die("%s:%ld: columns must start with 't id'", inname, lineno);
+            int at = 2, next = 0;
+            while (at < nt) {
+                int k = next;
+                while (k < GF_NFIELDS && strcmp(tok[at], triple[k][0])) k++;
+                if (k == GF_NFIELDS || at + 3 > nt || strcmp(tok[at + 1], triple[k][1]) || strcmp(tok[at + 2], triple[k][2]))
+                    gt_die("%s:%ld: expected columns 't id' then 'x y z', 'vx vy vz', 'wx wy wz' in that order, "
+                           "each whole, at '%s'", inname, lineno, tok[at]);
                 fields |= GF_FIELD_BIT(k);
+                next = k + 1;
+                at += 3;
             }
             ncols = 2;
             for (int k = 0; k < GF_NFIELDS; k++) ncols += (fields & GF_FIELD_BIT(k)) ? 3 : 0;
@@ -649,6 +670,8 @@ static int run_xyz(gt_opts *o, int argc, char **argv)
             if (!unwrapped) {
                 x -= L * floor(x / L);
                 y -= L * floor(y / L);
+                if (x >= L) x = 0; /* -1e-17 wraps to L in rounding */
+                if (y >= L) y = 0;
             }
             const double *vv = hv ? &f.data[GF_VEL][3 * i] : (const double[3]){0, 0, 0};
             fprintf(fp, "G %.9g %.9g %.9g %.9g %.9g %.9g %.6g\n", x, y, f.data[GF_POS][3 * i + 2], vv[0], vv[1], vv[2], rad);

@@ -1,0 +1,91 @@
+/* gs_model.h -- the model of MODEL.md as data: parameters, the contact
+ * constants derived from them, and the state of the grains.
+ *
+ * Everything the simulator computes with lives in two structs: gs_model
+ * (constant during a run) and gs_state (what a step changes).  State arrays
+ * are flat, 3 doubles per grain (x0 y0 z0 x1 ...), laid out like the frame
+ * arrays of gframe(5), so writing a frame is a copy and a compress.
+ * Units: cm, g, s.  Names start with gs_ (the simulator's part of lib/).
+ */
+#ifndef GS_MODEL_H
+#define GS_MODEL_H
+
+#include <stdint.h>
+
+/* The paper's values (Perera-Burgos et al., section "Simulation"). */
+#define GS_PAPER_L 16.0          /* box side, cm */
+#define GS_PAPER_SIGMA 0.44      /* grain diameter sigma_s, cm */
+#define GS_PAPER_SIGMA_HS 0.2    /* scatterer diameter sigma_hs, cm */
+#define GS_PAPER_DENSITY 7.8     /* steel, g/cm^3 (trajectories do not depend on it) */
+#define GS_PAPER_FREQ 60.0       /* drive frequency f, Hz */
+#define GS_PAPER_GAMMA 3.5       /* Gamma = (2 pi f)^2 A / g, for A = 0.024 cm */
+#define GS_PAPER_TN 7.1e-5       /* collision time t_n, s */
+#define GS_PAPER_EN 0.36         /* sphere-sphere and sphere-scatterer e_n (also 0.66, 1) */
+#define GS_PAPER_EN_PLATE 0.878  /* sphere-plate e_n, steel on acrylic */
+#define GS_PAPER_MU 0.25         /* dynamic Coulomb friction, every surface */
+#define GS_PAPER_PHI 0.15        /* packing fraction (0.15 ... 0.35) */
+#define GS_PAPER_DT_PER_TN 100.0 /* dt = t_n / 100 */
+#define GS_GRAVITY 981.0         /* cm/s^2 */
+/* Plate separation h = 1.6 sigma_s + sigma_hs / 4 (section "Simulation"). */
+#define GS_PAPER_GAP (1.6 * GS_PAPER_SIGMA + GS_PAPER_SIGMA_HS / 4)
+
+/* Contact types: each has its own e_n, mu and effective mass. */
+enum { GS_SPHERE = 0, GS_SCATTERER = 1, GS_FLOOR = 2, GS_CEILING = 3, GS_NTYPES = 4 };
+
+/* How Coulomb friction treats v_t -> 0 (see gransim(1)). */
+enum {
+    GS_FRICTION_CAPPED = 0, /* |F_t| <= m_t |v_t| / dt: never reverses v_t in one step */
+    GS_FRICTION_PURE = 1    /* F_t = -mu |F_n| v_t/|v_t| always: chatters at v_t ~ 0 */
+};
+
+typedef struct {
+    /* parameters, as given */
+    double L, sigma, density, gap, freq, amplitude, gravity, tn, dt;
+    double en[GS_NTYPES];   /* e_n used to set gamma (nominal, the paper's mapping) */
+    double mu[GS_NTYPES];
+    double sigma_hs;        /* scatterer diameter */
+    int friction;
+    /* derived */
+    double radius, mass, inertia;      /* R = sigma/2, m, I = m sigma^2 / 10 */
+    double meff[GS_NTYPES];            /* m/2 sphere-sphere, m otherwise */
+    double mt[GS_NTYPES];              /* tangential effective mass (friction cap) */
+    double kappa[GS_NTYPES], gamma[GS_NTYPES];
+    double w;                          /* drive angular frequency 2 pi f */
+    double rc_scat;                    /* contact distance sphere-scatterer */
+    int any_friction;                  /* some mu > 0: rotation matters */
+} gs_model;
+
+/* Fill the derived constants from the parameters: kappa = m_eff (pi^2 +
+ * ln^2 e_n) / t_n^2, gamma = -2 m_eff ln(e_n) / t_n (MODEL.md "Contacts"). */
+void gs_model_derive(gs_model *m);
+
+/* Largest stable time step of velocity Verlet for contact type k: the
+ * central-difference limit of a damped oscillator, (2/w0)(sqrt(1+z^2) - z),
+ * w0 = sqrt(kappa/m_eff), z = gamma / (2 sqrt(kappa m_eff)). */
+double gs_dt_limit(const gs_model *m, int k);
+
+/* Plate (floor) height and velocity at time t: A sin(w t), A w cos(w t). */
+double gs_floor_z(const gs_model *m, double t);
+double gs_floor_vz(const gs_model *m, double t);
+
+/* The clamped linear spring-dashpot, solved exactly (Schwager and Poeschel,
+ * Granular Matter 9, 465, 2007): for a contact of collision time tn and
+ * nominal restitution en, the restitution really produced and the duration
+ * of the contact (until the force, clamped to be repulsive, first vanishes).
+ * Independent of the effective mass. */
+void gs_clamped_restitution(double tn, double en, double *e_real, double *duration);
+/* The nominal en for which the clamped model gives e_real; -1 if e_real is
+ * not reachable (it must lie in (e_min, 1], e_min about 0.135... see
+ * gransim(1)). */
+double gs_nominal_for_real(double tn, double e_real);
+
+typedef struct {
+    uint32_t n;
+    double *pos, *vel, *omega;  /* 3 n each; positions unwrapped */
+    double *acc, *alpha;        /* accelerations at the current time */
+    uint64_t step;              /* time = step * dt */
+    uint32_t nsub;
+    double *sub;                /* 2 nsub scatterer centres, floor frame */
+} gs_state;
+
+#endif
