@@ -29,11 +29,15 @@ BIN := $(O)/bin
 TOOLS := $(basename $(notdir $(wildcard tools/*.c)))
 GF_SRC := $(wildcard lib/gf_*.c)
 GT_SRC := $(wildcard lib/gt_*.c)
+GS_SRC := $(wildcard lib/gs_*.c)
 TEST_SRC := $(wildcard tests/*.c)
 BENCH_SRC := $(wildcard bench/*.c)
 
 GF_OBJ := $(GF_SRC:lib/%.c=$(O)/lib/%.o)
 GT_OBJ := $(GT_SRC:lib/%.c=$(O)/lib/%.o)
+GS_OBJ := $(GS_SRC:lib/%.c=$(O)/lib/%.o)
+# the programs' own libraries, in link order: tools, simulator, format
+TOOL_LIBS := $(O)/libgtool.a $(O)/libgsim.a $(O)/libgframe.a
 PROGS := $(TOOLS:%=$(BIN)/%)
 TESTS := $(TEST_SRC:tests/%.c=$(O)/tests/%.t)
 BENCHES := $(BENCH_SRC:bench/%.c=$(O)/bench/%)
@@ -57,21 +61,24 @@ $(O)/libgframe.a: $(GF_OBJ)
 $(O)/libgtool.a: $(GT_OBJ)
 	$(AR) rcs $@ $^
 
+$(O)/libgsim.a: $(GS_OBJ)
+	$(AR) rcs $@ $^
+
 $(O)/tools/%.o: tools/%.c lib/gframe.h lib/gtool.h $(wildcard tools/*.h) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itools -c -o $@ $<
 
-$(BIN)/%: $(O)/tools/%.o $(O)/libgtool.a $(O)/libgframe.a
+$(BIN)/%: $(O)/tools/%.o $(TOOL_LIBS)
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LIBS)
 
-$(O)/tests/%.t: tests/%.c tests/tap.h $(O)/libgtool.a $(O)/libgframe.a | $(O)/deps.ok
+$(O)/tests/%.t: tests/%.c tests/tap.h $(TOOL_LIBS) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(O)/libgtool.a $(O)/libgframe.a $(LIBS)
+	$(CC) $(ALL_CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(TOOL_LIBS) $(LIBS)
 
-$(O)/bench/%: bench/%.c $(O)/libgtool.a $(O)/libgframe.a | $(O)/deps.ok
+$(O)/bench/%: bench/%.c $(TOOL_LIBS) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(O)/libgtool.a $(O)/libgframe.a $(LIBS)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TOOL_LIBS) $(LIBS)
 
 check: all $(TESTS)
 	@command -v prove >/dev/null || { echo "make: prove (Debian package perl) is needed to run the tests" >&2; exit 1; }

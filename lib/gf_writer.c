@@ -9,6 +9,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "gf_internal.h"
@@ -141,6 +142,176 @@ int gf_writer_open(gf_writer **wp, int fd, const char *name, const gf_scene *sce
         gf_writer_abandon(w);
         return rc;
     }
+    *wp = w;
+    return GF_OK;
+}
+
+static int pread_exact(int fd, void *p, size_t n, uint64_t off)
+{
+    size_t done = 0;
+    while (done < n) {
+        ssize_t k = pread(fd, (char *)p + done, n - done, (off_t)(off + done));
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) return k < 0 ? GF_ESYS : GF_ETRUNC;
+        done += (size_t)k;
+    }
+    return GF_OK;
+}
+
+/* Decode the quantised values of frame payload p into the writer's delta
+ * state, as a reader would. */
+static int absorb_frame(gf_writer *w, const unsigned char *p, size_t len)
+{
+    uint32_t n = gf_i_get32(p + 16);
+    unsigned nblocks = gf_i_get16(p + 20);
+    size_t at = GF_FRAME_PREFIX_LEN, m = (size_t)n * 3;
+    unsigned seen = 0;
+    double *v = malloc(m * sizeof(double) + 1);
+    if (!v) return GF_ENOMEM;
+    int rc = GF_OK;
+    for (unsigned b = 0; b < nblocks && !rc; b++) {
+        if (len - at < GF_BLOCKHDR_LEN) {
+            rc = GF_EFORMAT;
+            break;
+        }
+        const unsigned char *bh = p + at;
+        unsigned field = bh[0], enc = bh[1], width = bh[2];
+        int delta = bh[3] & GF_BLOCK_DELTA;
+        uint32_t raw = gf_i_get32(bh + 4), comp = gf_i_get32(bh + 8);
+        double quantum = gf_i_getf64(bh + 16);
+        at += GF_BLOCKHDR_LEN;
+        if (field >= GF_NFIELDS || comp > len - at || raw != gf_i_body_len((int)enc, width, n)) {
+            rc = GF_EFORMAT;
+            break;
+        }
+        seen |= GF_FIELD_BIT(field);
+        if (enc == GF_ENC_QUANT) {
+            for (int s = 0; s < 2 && !rc; s++)
+                if (!w->q[s][field] && !(w->q[s][field] = malloc(m * sizeof(int64_t) + 1))) rc = GF_ENOMEM;
+            if (!rc && delta && !w->has_prev[field]) rc = GF_EFORMAT;
+            if (!rc) rc = gf_i_buf_reserve(&w->body, raw);
+            if (!rc) rc = gf_i_inflate(&w->zs, w->body.data, raw, p + at, comp);
+            if (!rc)
+                rc = gf_i_decode((int)enc, quantum, width, delta, w->body.data, raw, n,
+                                 delta ? w->q[0][field] : NULL, w->q[1][field], v);
+            if (!rc) {
+                int64_t *t = w->q[0][field];
+                w->q[0][field] = w->q[1][field];
+                w->q[1][field] = t;
+                w->has_prev[field] = 1;
+                w->prev_quantum[field] = quantum;
+            }
+        } else {
+            w->has_prev[field] = 0;
+        }
+        at += comp;
+    }
+    for (int k = 0; k < GF_NFIELDS; k++)
+        if (!(seen & GF_FIELD_BIT(k))) w->has_prev[k] = 0;
+    free(v);
+    return rc;
+}
+
+int gf_writer_resume(gf_writer **wp, int fd, const char *name, const gf_write_opts *opts, uint64_t bytes,
+                     uint32_t crc)
+{
+    *wp = NULL;
+    gf_write_opts def;
+    if (!opts) {
+        gf_write_opts_default(&def);
+        opts = &def;
+    }
+    if (check_opts(opts)) return GF_EINVAL;
+    struct stat st;
+    if (fstat(fd, &st)) return GF_ESYS;
+    if (!S_ISREG(st.st_mode)) return GF_ENOTSEEK;
+    if ((uint64_t)st.st_size < bytes || bytes < GF_HEADER_LEN) return GF_ETRUNC;
+    gf_writer *w = calloc(1, sizeof *w);
+    if (!w) return GF_ENOMEM;
+    w->fd = fd;
+    w->name = name;
+    w->opts = *opts;
+    /* Walk the records: CRC of every byte, counts, index, and the offset of
+     * the last key frame, from which the delta state is decoded afterwards. */
+    unsigned char hdr[GF_HEADER_LEN];
+    int rc = pread_exact(fd, hdr, sizeof hdr, 0);
+    if (!rc && memcmp(hdr, GF_MAGIC, GF_MAGIC_LEN)) rc = GF_EMAGIC;
+    if (!rc && gf_i_get16(hdr + 8) != GF_VERSION_MAJOR) rc = GF_EVERSION;
+    uint32_t run = rc ? 0 : gf_i_crc(0, hdr, sizeof hdr);
+    uint64_t off = GF_HEADER_LEN, last_key = 0;
+    int have_key = 0;
+    while (!rc && off < bytes) {
+        unsigned char h[GF_RECHDR_LEN];
+        uint32_t type, pcrc;
+        uint64_t len;
+        rc = pread_exact(fd, h, sizeof h, off);
+        if (!rc) rc = gf_i_rechdr_get(h, &type, &len, &pcrc);
+        if (!rc && (off + GF_RECHDR_LEN + len > bytes || type == GF_REC_END || type == GF_REC_INDEX))
+            rc = GF_EFORMAT; /* not a record boundary of a live stream */
+        if (rc) break;
+        rc = gf_i_buf_reserve(&w->payload, len);
+        if (!rc) rc = pread_exact(fd, w->payload.data, len, off + GF_RECHDR_LEN);
+        if (rc) break;
+        if (gf_i_crc(0, w->payload.data, len) != pcrc) {
+            rc = GF_ECRC;
+            break;
+        }
+        run = gf_i_crc(run, h, sizeof h);
+        run = gf_i_crc(run, w->payload.data, len);
+        if (type == GF_REC_FRAME) {
+            const unsigned char *p = w->payload.data;
+            if (len < GF_FRAME_PREFIX_LEN) {
+                rc = GF_EFORMAT;
+                break;
+            }
+            unsigned flags = gf_i_get16(p + 22);
+            if (flags & GF_FRAME_KEY) {
+                last_key = off;
+                have_key = 1;
+                w->since_key = 0;
+            }
+            w->since_key++;
+            unsigned char e[GF_INDEX_ENTRY_LEN];
+            gf_i_put64(e, off);
+            memcpy(e + 8, p, 16);
+            gf_i_put32(e + 24, flags & GF_FRAME_KEY);
+            gf_i_put32(e + 28, (uint32_t)w->records);
+            rc = gf_i_buf_append(&w->index, e, sizeof e);
+            w->frames++;
+            w->last_time = gf_i_getf64(p);
+            w->n = gf_i_get32(p + 16);
+            w->have_n = 1;
+        } else if (type == GF_REC_CHECKPOINT) {
+            w->checkpoints++;
+        } else if (type == GF_REC_SUBSTRATE) {
+            w->substrate_done = 1;
+        }
+        w->records++;
+        off += GF_RECHDR_LEN + len;
+    }
+    if (!rc && run != crc) rc = GF_ECRC;
+    /* Delta state: decode from the last key frame to the last frame. */
+    for (uint64_t o = last_key; !rc && have_key && o < bytes;) {
+        unsigned char h[GF_RECHDR_LEN];
+        uint32_t type, pcrc;
+        uint64_t len;
+        rc = pread_exact(fd, h, sizeof h, o);
+        if (!rc) rc = gf_i_rechdr_get(h, &type, &len, &pcrc);
+        if (!rc && type == GF_REC_FRAME) {
+            rc = gf_i_buf_reserve(&w->payload, len);
+            if (!rc) rc = pread_exact(fd, w->payload.data, len, o + GF_RECHDR_LEN);
+            if (!rc) rc = absorb_frame(w, w->payload.data, len);
+        }
+        o += GF_RECHDR_LEN + len;
+    }
+    if (!rc && ftruncate(fd, (off_t)bytes)) rc = GF_ESYS;
+    if (!rc && lseek(fd, (off_t)bytes, SEEK_SET) < 0) rc = GF_ESYS;
+    if (rc) {
+        gf_writer_abandon(w);
+        return rc;
+    }
+    w->bytes = bytes;
+    w->crc = crc;
     *wp = w;
     return GF_OK;
 }

@@ -165,6 +165,15 @@ typedef struct gf_writer gf_writer;
  * header and the scene record.  GF_OK, or an error with *w set to NULL. */
 int gf_writer_open(gf_writer **w, int fd, const char *name, const gf_scene *scene,
                    const gf_write_opts *opts);
+/* Continue a stream file left by an earlier writer with the same options
+ * (after an interruption or a crash): check that its first `bytes` bytes
+ * have CRC32 `crc` (GF_ECRC otherwise, the file untouched), cut the file
+ * there, and rebuild the writer's whole state from those records (counts,
+ * index, delta coding), so the stream goes on exactly as if never stopped.
+ * `bytes` must be a record boundary, as gf_writer_position gives after a
+ * flush.  fd: a regular file opened for reading and writing. */
+int gf_writer_resume(gf_writer **w, int fd, const char *name, const gf_write_opts *opts, uint64_t bytes,
+                     uint32_t crc);
 /* Substrate record: n scatterer centres (x, y) in xy[2 n], cm, stored
  * losslessly.  At most one, before the first frame. */
 int gf_writer_put_substrate(gf_writer *w, uint32_t n, const double *xy);

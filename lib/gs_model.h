@@ -26,6 +26,7 @@
 #define GS_PAPER_PHI 0.15        /* packing fraction (0.15 ... 0.35) */
 #define GS_PAPER_DT_PER_TN 100.0 /* dt = t_n / 100 */
 #define GS_GRAVITY 981.0         /* cm/s^2 */
+#define GS_PI 3.14159265358979323846
 /* Plate separation h = 1.6 sigma_s + sigma_hs / 4 (section "Simulation"). */
 #define GS_PAPER_GAP (1.6 * GS_PAPER_SIGMA + GS_PAPER_SIGMA_HS / 4)
 

@@ -32,6 +32,17 @@ uint64_t gt_rng_next(gt_rng *r)
     return result;
 }
 
+uint64_t gt_rng_below(gt_rng *r, uint64_t n)
+{
+    if (n <= 1) return 0;
+    int bits = 0;
+    for (uint64_t m = n - 1; m; m >>= 1) bits++;
+    for (;;) {
+        uint64_t x = gt_rng_next(r) >> (64 - bits);
+        if (x < n) return x;
+    }
+}
+
 double gt_rng_uniform(gt_rng *r) { return (double)(gt_rng_next(r) >> 11) * 0x1.0p-53; }
 
 double gt_rng_normal(gt_rng *r)

@@ -18,6 +18,10 @@ typedef struct {
 void gt_rng_seed(gt_rng *r, uint64_t seed);
 /* Next 64 random bits. */
 uint64_t gt_rng_next(gt_rng *r);
+/* Uniform integer in [0, n), exactly (no modulo bias): the top bits of
+ * gt_rng_next masked to the width of n - 1, redrawn when >= n (fewer than 2
+ * draws on average).  n = 0 or 1 gives 0 and draws nothing. */
+uint64_t gt_rng_below(gt_rng *r, uint64_t n);
 /* Uniform double in [0, 1), 53 random bits. */
 double gt_rng_uniform(gt_rng *r);
 /* Standard normal deviate (polar Box-Muller; no cached second value, so the

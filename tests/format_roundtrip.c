@@ -345,6 +345,80 @@ static void test_writer_refusals(void)
     unlink(path);
 }
 
+/* A stream cut by a crash after a flush, resumed from the position a
+ * checkpoint would have kept, is byte for byte the uninterrupted stream. */
+static void test_resume(void)
+{
+    gf_write_opts o;
+    gf_write_opts_default(&o);
+    o.key_interval = 7;
+    gf_scene *s = make_scene(16);
+    const char *a = tmpname("resa"), *b = tmpname("resb");
+    write_stream(a, &o, GF_ALL_FIELDS, 0, NF, s, 1);
+    int okall = 1;
+    for (int cut = 0; cut < NF; cut += 23) {
+        FILE *fp = fopen(b, "w+b");
+        gf_writer *w;
+        gf_writer_open(&w, fileno(fp), b, s, &o);
+        double xy[6] = {0.1, 0.2, 3.5, 4.25, 15.9, 0.0};
+        gf_writer_put_substrate(w, 3, xy);
+        uint64_t bytes = 0;
+        uint32_t crc = 0;
+        for (int f = 0; f < NF; f++) {
+            if (f == cut) {
+                gf_writer_flush(w);
+                gf_writer_position(w, &bytes, &crc);
+            }
+            if (f == cut + 5) break; /* the crash: frames after the flush are lost or half-written */
+            gf_frame fr = {.time = 0.01 * f, .step = (uint64_t)f * 1000, .n = NP, .fields = GF_ALL_FIELDS};
+            for (int k = 0; k < GF_NFIELDS; k++) fr.data[k] = traj[f][k];
+            gf_writer_put_frame(w, &fr);
+            if (f == 7) {
+                uint32_t rng[4] = {1, 2, 3, 0xdeadbeef};
+                gf_item items[2] = {{"rng", rng, sizeof rng}, {"acc", traj[f][GF_VEL], sizeof traj[f][GF_VEL]}};
+                gf_writer_put_checkpoint(w, fr.time, fr.step, items, 2);
+            }
+        }
+        gf_writer_flush(w);
+        gf_writer_abandon(w);
+        if (write(fileno(fp), "garbage", 7) != 7) okall = 0;
+        fflush(fp);
+        int rc = gf_writer_resume(&w, fileno(fp), b, &o, bytes, crc ^ 1);
+        if (rc != GF_ECRC) okall = 0;
+        rc = gf_writer_resume(&w, fileno(fp), b, &o, bytes, crc);
+        for (int f = cut; f < NF && !rc; f++) {
+            gf_frame fr = {.time = 0.01 * f, .step = (uint64_t)f * 1000, .n = NP, .fields = GF_ALL_FIELDS};
+            for (int k = 0; k < GF_NFIELDS; k++) fr.data[k] = traj[f][k];
+            rc = gf_writer_put_frame(w, &fr);
+            if (!rc && f == 7) {
+                uint32_t rng[4] = {1, 2, 3, 0xdeadbeef};
+                gf_item items[2] = {{"rng", rng, sizeof rng}, {"acc", traj[f][GF_VEL], sizeof traj[f][GF_VEL]}};
+                rc = gf_writer_put_checkpoint(w, fr.time, fr.step, items, 2);
+            }
+        }
+        if (!rc) rc = gf_writer_close(w);
+        fclose(fp);
+        /* compare bytes after the scene (its history line carries a time) */
+        FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+        int same = rc == 0 && fa && fb;
+        int ca, cb;
+        while (same && (ca = fgetc(fa)) != EOF) {
+            cb = fgetc(fb);
+            if (ca != cb) same = 0;
+        }
+        if (same && fgetc(fb) != EOF) same = 0;
+        if (fa) fclose(fa);
+        if (fb) fclose(fb);
+        if (!same) {
+            diag("resume after frame %d: %s", cut, gf_strerror(rc));
+            okall = 0;
+        }
+    }
+    ok(okall, "a stream resumed at a flushed position is byte-identical to the uninterrupted one; a wrong CRC is refused");
+    gf_scene_free(s);
+    unlink(a), unlink(b);
+}
+
 int main(void)
 {
     make_traj();
@@ -354,5 +428,6 @@ int main(void)
     test_pipe();
     test_multifile();
     test_writer_refusals();
+    test_resume();
     return done();
 }

@@ -1,0 +1,52 @@
+/* gs_contact.h -- the contact law of MODEL.md, for one contact.
+ *
+ * Inline because it sits in the innermost loop of the simulator.  The caller
+ * gives the geometry (overlap, unit normal pointing from the other body to
+ * grain i) and the velocity of i's contact point relative to the other
+ * body's; the law gives the force on i and the torque on i.  For two grains
+ * the other grain gets -F and the same torque (MODEL.md "Contacts").
+ */
+#ifndef GS_CONTACT_H
+#define GS_CONTACT_H
+
+#include <math.h>
+
+#include "gs_model.h"
+
+/* Linear spring-dashpot clamped to be repulsive, F_n = max(0, kappa xi +
+ * gamma xi_dot) n with xi_dot = -(v_rel . n); dynamic Coulomb friction
+ * F_t = -mu |F_n| v_t / |v_t|, capped (GS_FRICTION_CAPPED) so that one step
+ * cannot reverse v_t: |F_t| <= m_t |v_t| / dt.  Torque on i: (-R n) x F_t.
+ * Adds to F[3] and T[3]. */
+static inline void gs_contact(const gs_model *m, int type, double xi, const double n[3], const double vrel[3],
+                              double F[3], double T[3])
+{
+    double vn = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
+    double fn = m->kappa[type] * xi - m->gamma[type] * vn;
+    if (fn <= 0) return; /* the clamp: a contact never pulls */
+    F[0] += fn * n[0];
+    F[1] += fn * n[1];
+    F[2] += fn * n[2];
+    double mu = m->mu[type];
+    if (mu <= 0) return;
+    double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
+    double vts = sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
+    if (vts == 0) return;
+    double ft = mu * fn;
+    if (m->friction == GS_FRICTION_CAPPED) {
+        double cap = m->mt[type] * vts / m->dt;
+        if (ft > cap) ft = cap;
+    }
+    double s = -ft / vts;
+    double Ft[3] = {s * vt[0], s * vt[1], s * vt[2]};
+    F[0] += Ft[0];
+    F[1] += Ft[1];
+    F[2] += Ft[2];
+    /* T = (-R n) x F_t */
+    double R = m->radius;
+    T[0] += -R * (n[1] * Ft[2] - n[2] * Ft[1]);
+    T[1] += -R * (n[2] * Ft[0] - n[0] * Ft[2]);
+    T[2] += -R * (n[0] * Ft[1] - n[1] * Ft[0]);
+}
+
+#endif

@@ -1,0 +1,72 @@
+/* gs_sim.h -- one simulation: model, state, neighbour structures, counters,
+ * and the step.
+ *
+ * The step is velocity Verlet with a velocity predictor (MODEL.md
+ * "Integration"), as the paper uses, because the force depends on velocity:
+ *   x(t+dt) = x + v dt + a dt^2/2
+ *   v*      = v + a dt,  w* = w + alpha dt
+ *   a(t+dt) = F(x(t+dt), v*, w*) / m,  alpha(t+dt) = T / I
+ *   v(t+dt) = v + (a + a(t+dt)) dt/2, the same for w.
+ * Time is step * dt, computed from the integer step, so the plates' phase
+ * never drifts and a resumed run sees exactly the same times.
+ */
+#ifndef GS_SIM_H
+#define GS_SIM_H
+
+#include <stddef.h>
+
+#include "gs_model.h"
+
+/* Counters for the summary (and, later, the work the skipping saves). */
+typedef struct {
+    uint64_t steps;
+    uint64_t contacts[GS_NTYPES];       /* contact-steps by type */
+    double max_overlap[GS_NTYPES];      /* largest xi seen, cm */
+    uint64_t grain_steps_in_contact;    /* grain-steps with any contact */
+    uint64_t grain_steps;
+} gs_counters;
+
+/* What stopped a step. */
+typedef struct {
+    int code;           /* GS_OK, GS_EOVERLAP, GS_ENAN */
+    uint64_t step;
+    uint32_t i, j;      /* grains (j: other grain or scatterer index) */
+    int type;           /* contact type */
+    double overlap;     /* cm */
+} gs_failure;
+
+enum { GS_OK = 0, GS_EOVERLAP = 1, GS_ENAN = 2 };
+
+typedef struct {
+    gs_model m;
+    gs_state s;
+    gs_counters c;
+    gs_failure fail;
+    double max_overlap_frac; /* stop when xi > this * sigma */
+    /* work arrays */
+    double *force, *torque, *vstar, *wstar; /* 3 n */
+    unsigned char *touched;                 /* per grain, this step */
+    /* grain cells (rebuilt every step) */
+    int nc;                   /* cells per side, 0 = all pairs */
+    double cell;
+    uint32_t *cell_start, *cell_next, *cell_of;
+    /* scatterer grid (fixed, floor frame) */
+    int ns;
+    double scell;
+    uint32_t *sgrid_start;    /* ns*ns + 1 */
+    uint32_t *sgrid_index;    /* nsub, sorted by cell */
+} gs_sim;
+
+/* Allocate work arrays and build the scatterer grid for s->s (n, nsub and
+ * their arrays set, model derived).  0 on success, -1 out of memory. */
+int gs_sim_init(gs_sim *s);
+void gs_sim_free(gs_sim *s);
+/* Accelerations at the current state (call once before the first step). */
+int gs_sim_prime(gs_sim *s);
+/* One step.  GS_OK, or a failure described in s->fail. */
+int gs_sim_step(gs_sim *s);
+/* Total mechanical energy (kinetic, rotational, gravitational, and the elastic
+ * energy in current overlaps), for tests and diagnostics. */
+double gs_sim_energy(gs_sim *s);
+
+#endif
