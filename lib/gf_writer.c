@@ -42,9 +42,9 @@ void gf_write_opts_default(gf_write_opts *o)
 {
     memset(o, 0, sizeof *o);
     for (int f = 0; f < GF_NFIELDS; f++) o->encoding[f] = GF_ENC_QUANT;
-    o->quantum[GF_POS] = 1e-7;
-    o->quantum[GF_VEL] = 1e-6;
-    o->quantum[GF_OMEGA] = 1e-5;
+    o->quantum[GF_POS] = GF_QUANTUM_POS;
+    o->quantum[GF_VEL] = GF_QUANTUM_VEL;
+    o->quantum[GF_OMEGA] = GF_QUANTUM_OMEGA;
     o->key_interval = 100;
     o->level = 6;
     o->write_index = 1;

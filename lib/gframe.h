@@ -153,8 +153,16 @@ typedef struct {
     int write_index;          /* leave a frame index before the end record */
 } gf_write_opts;
 
-/* The defaults: positions quant 1e-7 cm, velocities quant 1e-6 cm/s, angular
- * velocities quant 1e-5 rad/s (see gframe(5) for why), a key frame every 100
+/* Default quanta of the quant encoding: small enough that D, T_g and g(r) of
+ * a simulated trajectory change by less than 1e-5 relative (measured: see
+ * gframe(5) and the README), which is far below their statistical error. */
+#define GF_QUANTUM_POS 1e-8   /* cm */
+#define GF_QUANTUM_VEL 1e-7   /* cm/s */
+#define GF_QUANTUM_OMEGA 1e-6 /* rad/s */
+#define GF_XSTR(x) GF_STR_(x)
+#define GF_STR_(x) #x
+
+/* The defaults: every field quant at the quanta above, a key frame every 100
  * frames, deflate level 6, index on. */
 void gf_write_opts_default(gf_write_opts *o);
 

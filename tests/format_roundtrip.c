@@ -186,7 +186,7 @@ static int read_positions_from(const char *path, double t, int expect_frame, int
         if (k >= NF || f.fields != GF_FIELD_BIT(GF_POS) || f.data[GF_VEL] != NULL) good = 0;
         else
             for (int j = 0; j < 3 * NP; j++)
-                if (fabs(f.data[GF_POS][j] - traj[k][GF_POS][j]) > 0.5e-7 * (1 + 1e-9)) good = 0;
+                if (fabs(f.data[GF_POS][j] - traj[k][GF_POS][j]) > 0.5 * GF_QUANTUM_POS * (1 + 1e-9)) good = 0;
         k++;
     }
     gf_reader_close(r);
@@ -276,7 +276,7 @@ static void test_multifile(void)
     int rc = gf_reader_open(&r, ab, 2), frames = 0, bad = 0;
     gf_frame f;
     while (!rc && (rc = gf_reader_next_frame(r, &f)) == GF_OK) {
-        if (fabs(f.data[GF_POS][7] - traj[frames][GF_POS][7]) > 1e-7) bad++;
+        if (fabs(f.data[GF_POS][7] - traj[frames][GF_POS][7]) > 0.5 * GF_QUANTUM_POS * (1 + 1e-9)) bad++;
         frames++;
     }
     ok(rc == GF_END && frames == NF && !bad, "two files read as one trajectory (%d frames)", frames);
@@ -285,7 +285,7 @@ static void test_multifile(void)
     gf_reader_open(&r, ab, 2);
     rc = gf_reader_seek_time(r, 1.5);
     rc = rc ? rc : gf_reader_next_frame(r, &f);
-    ok(rc == 0 && fabs(f.time - 1.5) < 1e-12 && fabs(f.data[GF_POS][9] - traj[150][GF_POS][9]) <= 0.5e-7,
+    ok(rc == 0 && fabs(f.time - 1.5) < 1e-12 && fabs(f.data[GF_POS][9] - traj[150][GF_POS][9]) <= 0.5 * GF_QUANTUM_POS * (1 + 1e-9),
        "seek into the second file");
     gf_reader_close(r);
 

@@ -104,12 +104,12 @@ s=$?
 ok $s "pack --encoding f64 then dump gives back the text's numbers exactly"
 [ $s -ne 0 ] && diag pack.err && diag dump.err && head -5 diff.out | diag /dev/stdin
 
-# Quant stores integer multiples of 1e-7 cm: |error| <= 0.5e-7 cm, plus the
+# Quant stores integer multiples of 1e-8 cm: |error| <= 0.5e-8 cm, plus the
 # rounding of x itself (|x| < 20, so below 1e-14).
 "$G" pack -o quant.gfr t.txt 2>pack.err &&
     "$G" dump --fields pos quant.gfr >quant.txt 2>dump.err &&
     numbers quant.txt >quant.num && numbers t.txt >t.num &&
-    awk -v tol=5.00001e-8 'NR == FNR { t[FNR] = $1; id[FNR] = $2; x[FNR] = $3; y[FNR] = $4; z[FNR] = $5; nt = FNR; next }
+    awk -v tol=5.00001e-9 'NR == FNR { t[FNR] = $1; id[FNR] = $2; x[FNR] = $3; y[FNR] = $4; z[FNR] = $5; nt = FNR; next }
         { k = FNR; nq = FNR
           if (NF != 5 || $1 != t[k] || $2 != id[k]) { bad = 1; print "# line " k ": " $0 }
           dx = $3 - x[k]; dy = $4 - y[k]; dz = $5 - z[k]
@@ -118,7 +118,7 @@ ok $s "pack --encoding f64 then dump gives back the text's numbers exactly"
         }
         END { if (nq != nt) { print "# " nq " lines, expected " nt; bad = 1 }
               exit bad }' t.num quant.num
-ok $? "pack with the default quant encoding gives positions back within 0.5e-7 cm"
+ok $? "pack with the default quant encoding gives positions back within 0.5e-8 cm"
 
 "$G" info f64.gfr >info.out 2>info.err &&
     grep -qx "particles: $NG" info.out && grep -q "^frames: $NF (t = 0 .. 1.75 s" info.out

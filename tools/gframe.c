@@ -30,9 +30,9 @@
 
 #define ENCODE_PARAMS                                                                          \
     {"encoding", GT_STR, "quant", "", "f64, f32 or quant, or per field: pos=quant,vel=f32", 0}, \
-    {"quantum-pos", GT_NUM, "1e-7", "cm", "position step of the quant encoding", 0},             \
-    {"quantum-vel", GT_NUM, "1e-6", "cm/s", "velocity step of the quant encoding", 0},           \
-    {"quantum-omega", GT_NUM, "1e-5", "rad/s", "angular velocity step of the quant encoding", 0}, \
+    {"quantum-pos", GT_NUM, GF_XSTR(GF_QUANTUM_POS), "cm", "position step of the quant encoding", 0},             \
+    {"quantum-vel", GT_NUM, GF_XSTR(GF_QUANTUM_VEL), "cm/s", "velocity step of the quant encoding", 0},           \
+    {"quantum-omega", GT_NUM, GF_XSTR(GF_QUANTUM_OMEGA), "rad/s", "angular velocity step of the quant encoding", 0}, \
     {"key-interval", GT_INT, "100", "frames", "a key frame (no delta coding) every this many", 0}, \
     {"level", GT_INT, "6", "", "deflate level, 1 (fast) to 9 (small)", 0}
 
@@ -44,9 +44,9 @@ static const gt_param cat_params[] = {
     {"fields", GT_STR, "all", "", "fields to keep: pos, vel, omega, comma-separated, or all", 0},
     WINDOW_PARAMS,
     {"encoding", GT_STR, NULL, "", "f64, f32 or quant, or per field: pos=quant,vel=f32 (default: as the input)", 0},
-    {"quantum-pos", GT_NUM, NULL, "cm", "position step of the quant encoding (default: as the input, else 1e-7)", 0},
-    {"quantum-vel", GT_NUM, NULL, "cm/s", "velocity step of the quant encoding (default: as the input, else 1e-6)", 0},
-    {"quantum-omega", GT_NUM, NULL, "rad/s", "angular velocity step (default: as the input, else 1e-5)", 0},
+    {"quantum-pos", GT_NUM, NULL, "cm", "position step of the quant encoding (default: as the input, else " GF_XSTR(GF_QUANTUM_POS) ")", 0},
+    {"quantum-vel", GT_NUM, NULL, "cm/s", "velocity step of the quant encoding (default: as the input, else " GF_XSTR(GF_QUANTUM_VEL) ")", 0},
+    {"quantum-omega", GT_NUM, NULL, "rad/s", "angular velocity step (default: as the input, else " GF_XSTR(GF_QUANTUM_OMEGA) ")", 0},
     {"key-interval", GT_INT, "100", "frames", "a key frame (no delta coding) every this many", 0},
     {"level", GT_INT, "6", "", "deflate level, 1 (fast) to 9 (small)", 0},
     {NULL}};
