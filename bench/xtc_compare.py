@@ -50,6 +50,11 @@ def main():
             err_ours = np.abs(back - pos).max()
             xtc = os.path.join(tmp, "p.xtc")
             u = mda.Universe.empty(n, trajectory=True)
+            if np.abs(pos).max() * 10.0 ** d >= 2 ** 31 - 1:
+                ob = os.path.getsize(ours) / (nf * n)
+                print(f"{q:12.0e} {ob:12.3f} {'-':>10} {'-':>10} {err_ours:15.2e} {'-':>12}"
+                      "  (XTC's int32 coordinates overflow)")
+                continue
             try:
                 with XTCWriter(xtc, n, convert_units=False, precision=d) as w:
                     for k in range(nf):

@@ -79,6 +79,7 @@ struct gf_reader {
     index_entry *index;
     size_t nindex;
     int index_file;         /* which file the index belongs to, -1 none */
+    int index_trusted;      /* rebuilt by us, not read from the file */
 
     gf_i_buf ckpt;          /* decoded checkpoint items */
     gf_reader_stats stats;
@@ -729,7 +730,8 @@ static int entry_valid(gf_reader *r, const index_entry *e)
     uint64_t len;
     if (fseeko(r->fp, (off_t)e->offset, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return 0;
     if (gf_i_rechdr_get(h, &type, &len, &crc) || type != GF_REC_FRAME) return 0;
-    return gf_i_getf64(h + GF_RECHDR_LEN) == e->time;
+    const unsigned char *p = h + GF_RECHDR_LEN;
+    return gf_i_getf64(p) == e->time && (gf_i_get16(p + 22) & GF_FRAME_KEY) == (e->flags & GF_FRAME_KEY);
 }
 
 /* Walk record headers from the first record after the header; frames become
@@ -774,6 +776,7 @@ static int rebuild_index(gf_reader *r)
     free(r->index);
     r->index = ix;
     r->nindex = cnt;
+    r->index_trusted = 1;
     return GF_OK;
 }
 
@@ -783,6 +786,7 @@ static int ensure_index(gf_reader *r)
     struct stat st;
     if (fstat(fileno(r->fp), &st)) return GF_ESYS;
     int rc = load_index_from_end(r, st.st_size);
+    r->index_trusted = 0;
     if (!rc && r->nindex > 0 && (!entry_valid(r, &r->index[0]) || !entry_valid(r, &r->index[r->nindex - 1])))
         rc = GF_EFORMAT;
     if (rc) rc = rebuild_index(r);
@@ -842,6 +846,18 @@ int gf_reader_seek_time(gf_reader *r, double t)
         }
         size_t k = i;
         while (k > 0 && !(r->index[k].flags & GF_FRAME_KEY)) k--;
+        if (!r->index_trusted) {
+            /* an index read from the file may be stale: check the two
+             * entries we rely on, rebuild from the records if either lies */
+            int good = entry_valid(r, &r->index[k]) && entry_valid(r, &r->index[i]);
+            if (fseeko(r->fp, (off_t)r->offset, SEEK_SET)) return set_err(r, GF_ESYS, NULL, NULL);
+            if (!good) {
+                rc = rebuild_index(r);
+                if (fseeko(r->fp, (off_t)r->offset, SEEK_SET)) return set_err(r, GF_ESYS, NULL, NULL);
+                if (rc) return set_err(r, rc, "building the frame index", NULL);
+                continue;
+            }
+        }
         /* Reading on is right when the target is ahead and no key frame lies
          * between here and it (our decoding state is then what it needs). */
         int forward = r->index[i].offset >= r->offset && r->index[k].offset < r->offset;

@@ -215,6 +215,72 @@ static void test_absurd(void)
     free(buf);
 }
 
+/* An index that does not match its file (entries pointing at other frames,
+ * as after an edit) must be noticed and rebuilt, never trusted or fatal. */
+static void test_stale_index(void)
+{
+    int ix = nrec - 2; /* INDX comes right before END */
+    if (rec_type[ix] != GF_REC_INDEX) {
+        ok(0, "test stream has an index");
+        return;
+    }
+    const unsigned char *p = image + rec_start[ix] + 24;
+    uint64_t cnt = get64(p), raw = get64(p + 8);
+    unsigned char *ent = malloc(raw), *def = malloc(raw + 256);
+    z_stream z = {0};
+    inflateInit2(&z, -15);
+    z.next_in = (Bytef *)p + 16;
+    z.avail_in = (uInt)(rec_end[ix] - rec_start[ix] - 24 - 16);
+    z.next_out = ent;
+    z.avail_out = (uInt)raw;
+    inflate(&z, Z_FINISH);
+    inflateEnd(&z);
+    /* frames 0, 4, 8 are key frames: make entry 4 point at frame 5's record */
+    memcpy(ent + 4 * 32, ent + 5 * 32, 8);
+    z_stream d = {0};
+    deflateInit2(&d, 6, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY);
+    d.next_in = ent;
+    d.avail_in = (uInt)raw;
+    d.next_out = def + 16;
+    d.avail_out = (uInt)raw + 240;
+    deflate(&d, Z_FINISH);
+    size_t plen = 16 + d.total_out;
+    deflateEnd(&d);
+    put64(def, cnt);
+    put64(def + 8, raw);
+    size_t head = rec_start[ix], total = head + 24 + plen + 72;
+    unsigned char *buf = malloc(total);
+    memcpy(buf, image, head);
+    unsigned char *h = buf + head;
+    put32(h, GF_REC_INDEX);
+    put32(h + 4, 0);
+    put64(h + 8, plen);
+    put32(h + 16, (uint32_t)crc32(0, def, (uInt)plen));
+    put32(h + 20, (uint32_t)crc32(0, h, 20));
+    memcpy(h + 24, def, plen);
+    unsigned char *e = h + 24 + plen;
+    memcpy(e, image + image_len - 72, 72);
+    put64(e + 24 + 24, head);
+    put64(e + 24 + 32, head + 24 + plen);
+    put32(e + 24 + 40, (uint32_t)crc32(0, buf, (uInt)(head + 24 + plen)));
+    put32(e + 16, (uint32_t)crc32(0, e + 24, 48));
+    put32(e + 20, (uint32_t)crc32(0, e, 20));
+    FILE *fp = fopen(path, "wb");
+    fwrite(buf, 1, total, fp);
+    fclose(fp);
+    gf_reader *r;
+    const char *paths[] = {path};
+    int rc = gf_reader_open(&r, paths, 1);
+    if (!rc) rc = gf_reader_seek_time(r, 0.5);
+    gf_frame f;
+    if (!rc) rc = gf_reader_next_frame(r, &f);
+    double want = sin(5 * 0.3 + 7 + 0) * 1; /* frame 5, field 0, value 7, as make_image wrote it */
+    ok(rc == GF_OK && fabs(f.time - 0.5) < 1e-12 && fabs(f.data[GF_POS][7] - want) <= 0.5 * GF_QUANTUM_POS * (1 + 1e-9),
+       "a stale index (key entry pointing at another frame) is noticed and rebuilt: %s", gf_strerror(rc));
+    gf_reader_close(r);
+    free(ent), free(def), free(buf);
+}
+
 int main(void)
 {
     make_image();
@@ -222,6 +288,7 @@ int main(void)
     test_truncation();
     test_bitflips();
     test_version();
+    test_stale_index();
     test_absurd();
     unlink(path);
     return done();

@@ -44,9 +44,12 @@ def lammps(kind, s1, s2, extra):
     return st, steps
 
 
-def compare(name, kind, s1, s2=None, en=0.36, enp=0.878, mu=0.25, treg=0, nsteps=400):
+def compare(name, kind, s1, s2=None, en=0.36, enp=0.878, mu=0.25, treg=0, nsteps=400,
+            mu_other_plate=None):
     s2 = s2 or [2.0, 2.0, 0.0] + [0.0] * 6
     extra = dict(en=en, enp=enp, mu=mu, treg=treg, nsteps=nsteps)
+    if mu_other_plate is not None:   # separate floor and ceiling fixes
+        extra["mufl" if kind == "ceil" else "muce"] = mu_other_plate
     st, nin = lammps(kind, s1, s2, extra)
     e = en if kind in ("ss", "sh") else enp
     res = {}
@@ -116,6 +119,12 @@ w, got, res = compare("oblique grain-scatterer with spin", "sh",
 worst = max(worst, w)
 w, got, res = compare("oblique ceiling, regularised (treg 0.5)", "ceil",
                       [2, 2, 0.754 - R - gap, 15, -12, 40, 5, 5, 5], treg=0.5)
+worst = max(worst, w)
+w, got, res = compare("oblique ceiling, own mu 0.1 (separate wall fixes)", "ceil",
+                      [2, 2, 0.754 - R - gap, 15, -12, 40, 5, 5, 5], mu=0.1, mu_other_plate=0.25)
+worst = max(worst, w)
+w, got, res = compare("oblique floor, own mu 0 (separate wall fixes)", "floor",
+                      [2, 2, R + gap, 15, -12, -40, 5, 5, 5], mu=0.0, mu_other_plate=0.25)
 worst = max(worst, w)
 w, got, res = compare("head-on grain-grain, e_n = 1", "ss", [2 - R - gap, 2, 0.377, 50, 0, 0, 0, 0, 0],
                       [2 + R + gap, 2, 0.377, -50, 0, 0, 0, 0, 0], en=1.0)

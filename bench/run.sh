@@ -1,0 +1,63 @@
+#!/bin/sh
+# make bench: speed and precision measurements, printed with the machine
+# they ran on.  Numbers, not assertions: the machine is shared and noisy, so
+# compare only ratios measured in the same run.
+#
+#   sh bench/run.sh BIN_DIR BENCH_BUILD_DIR
+#
+# Sections: the frame format (bytes per particle-frame of each encoding and
+# what it does to D, T_g and g(r); read speed against plain inflate; XTC at
+# equal precision), then the simulator.
+set -eu
+BIN=$1
+BB=$2
+HERE=$(cd "$(dirname "$0")" && pwd)
+mkdir -p "$BB/data"
+D=$BB/data
+
+echo "== machine"
+echo "$(uname -srm); $(nproc) cores; $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+echo "$(date -u '+%Y-%m-%d %H:%M UTC'); load: $(cut -d' ' -f1-3 /proc/loadavg)"
+
+# A realistic trajectory: the paper's scene (L 16, 4100 scatterers, phi 0.15,
+# Gamma 3.5, e_n 0.36), 1 s transient then 3 s recorded every 0.01 s, stored
+# losslessly.  Made once and kept in the build directory.
+REAL=$D/paper-phi015-f64.gfr
+if [ ! -s "$REAL" ]; then
+    echo "== making the reference trajectory (paper scene, 1 s + 3 s; takes a minute or two)"
+    "$BIN/mksubstrate" --seed 11 -o "$D/sub.gfr"
+    "$BIN/gransim" --substrate "$D/sub.gfr" --transient 1 --time 3 --every 0.01 --encoding f64 \
+        --seed 11 --quiet -o "$REAL.tmp" && mv "$REAL.tmp" "$REAL"
+fi
+
+echo
+echo "== frame format: encodings on $(basename "$REAL")"
+printf '%-44s %8s %8s %8s %8s   %s\n' encoding pos vel omega total "change of T_g, D, g(r) vs f64"
+for enc in "f64" "f32" "quant" \
+    "quant --quantum-pos 1e-7 --quantum-vel 1e-6 --quantum-omega 1e-5" \
+    "quant --quantum-pos 1e-9 --quantum-vel 1e-8 --quantum-omega 1e-7"; do
+    # shellcheck disable=SC2086
+    "$BIN/gframe" cat --encoding $enc -o "$D/enc.gfr" "$REAL"
+    sizes=$("$BIN/gframe" info "$D/enc.gfr" | awk '
+        $1 == "pos" || $1 == "vel" || $1 == "omega" { for (i = 1; i <= NF; i++) if ($i == "bytes") v[$1] = $(i - 1) }
+        $1 == "frame" && $2 == "data:" { t = $5 }
+        END { printf "%8s %8s %8s %8s", v["pos"], v["vel"], v["omega"], t }')
+    err=$("$BB/encoding_error" "$REAL" "$D/enc.gfr" | sed -n 's/^relative change: //p')
+    printf '%-44s %s   %s\n' "$enc" "$sizes" "$err"
+done
+echo "(bytes per particle-frame; 'quant' is the default: 1e-8 cm, 1e-7 cm/s, 1e-6 rad/s)"
+
+echo
+echo "== frame format: read speed (best of 7), default encoding"
+"$BIN/gframe" cat --encoding quant -o "$D/default.gfr" "$REAL"
+"$BB/readspeed" "$D/default.gfr" 7
+
+echo
+echo "== frame format: positions against GROMACS XTC at equal precision (MDAnalysis)"
+if python3 -c 'import MDAnalysis' 2>/dev/null; then
+    python3 "$HERE/xtc_compare.py" "$BIN/gframe" "$REAL" 5 6 7 8 2>/dev/null
+elif /usr/bin/python3 -c 'import MDAnalysis' 2>/dev/null; then
+    /usr/bin/python3 "$HERE/xtc_compare.py" "$BIN/gframe" "$REAL" 5 6 7 8 2>/dev/null
+else
+    echo "skipped: python3-mdanalysis is not installed (apt-get install python3-mdanalysis)"
+fi
