@@ -1,12 +1,12 @@
 /* gs_sim.c -- the step of MODEL.md, read top to bottom as the algorithm:
  * move, predict, find contacts, sum forces, correct.
  *
- * Contact search skips what a scene does not need: the scatterer grid is
- * looked at only by grains low enough to touch a scatterer, plates only by
- * grains within a radius of them, and friction and rotation cost nothing when
- * every mu is zero (gs_contact returns before the tangential part).  Grain
- * pairs come from a cell list rebuilt each step (O(N)); the scatterers sit in
- * a fixed grid in the floor's frame, where they do not move.
+ * Contact search skips what a scene does not need: scatterers are looked at
+ * only by grains low enough to touch one, plates only by grains within a
+ * radius of them, and friction and rotation cost nothing when every mu is
+ * zero.  Candidates come from Verlet lists (gs_sim.h) built in O(N) from a
+ * cell grid for grains and from a fixed grid of the scatterers, which do not
+ * move in the floor's frame.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -32,29 +32,32 @@ int gs_sim_init(gs_sim *s)
 {
     uint32_t n = s->s.n, nsub = s->s.nsub;
     int bad = 0;
+    if (!(s->skin > 0)) s->skin = 0.1 * s->m.sigma;
     s->force = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->torque = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->vstar = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->wstar = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->touched = xcalloc(n, 1, &bad);
+    s->ref = xcalloc(2 * (size_t)n, sizeof(double), &bad);
+    s->pair_start = xcalloc((size_t)n + 1, sizeof(uint32_t), &bad);
+    s->scat_count = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
-    s->cell_of = xcalloc(n, sizeof(uint32_t), &bad);
-    /* Grain cells: at least the contact distance sigma wide; with fewer than
-     * 3 per side the stencil would see a cell twice, so use all pairs. */
+    /* Grain cells at least as wide as the list range sigma + skin; with
+     * fewer than 3 per side the stencil would see a cell twice: all pairs. */
     double L = s->m.L;
-    s->nc = (int)floor(L / s->m.sigma);
+    s->nc = (int)floor(L / (s->m.sigma + s->skin));
     if (s->nc < 3) s->nc = 0;
     s->cell = s->nc ? L / s->nc : L;
     s->cell_start = xcalloc(s->nc ? (size_t)s->nc * s->nc : 1, sizeof(uint32_t), &bad);
-    /* Scatterer grid: cells at least the sphere-scatterer contact distance. */
-    s->ns = (int)floor(L / s->m.rc_scat);
+    /* Scatterer grid: cells at least the list range rc + skin. */
+    s->ns = (int)floor(L / (s->m.rc_scat + s->skin));
     if (s->ns < 3) s->ns = 1;
     s->scell = L / s->ns;
     size_t ncell = (size_t)s->ns * s->ns;
     s->sgrid_start = xcalloc(ncell + 1, sizeof(uint32_t), &bad);
     s->sgrid_index = xcalloc(nsub, sizeof(uint32_t), &bad);
     if (bad) return -1;
-    /* counting sort of scatterers by cell */
+    /* counting sort of scatterers by cell (stable: index order within a cell) */
     uint32_t *count = calloc(ncell + 1, sizeof(uint32_t));
     if (!count) return -1;
     for (uint32_t k = 0; k < nsub; k++) {
@@ -72,6 +75,7 @@ int gs_sim_init(gs_sim *s)
         s->sgrid_index[count[(size_t)cy * s->ns + cx]++] = k;
     }
     free(count);
+    s->scat_cap = 0;
     return 0;
 }
 
@@ -82,11 +86,166 @@ void gs_sim_free(gs_sim *s)
     free(s->vstar);
     free(s->wstar);
     free(s->touched);
+    free(s->ref);
+    free(s->pair_start);
+    free(s->pair);
+    free(s->scat_count);
+    free(s->scat);
     free(s->cell_start);
     free(s->cell_next);
-    free(s->cell_of);
     free(s->sgrid_start);
     free(s->sgrid_index);
+}
+
+/* ---- neighbour lists ---------------------------------------------------- */
+
+static int cmp_pair(const void *a, const void *b)
+{
+    uint32_t x = ((const gs_pair_entry *)a)->j, y = ((const gs_pair_entry *)b)->j;
+    return (x > y) - (x < y);
+}
+
+static int cmp_scat(const void *a, const void *b)
+{
+    uint32_t x = ((const gs_scat_entry *)a)->k, y = ((const gs_scat_entry *)b)->k;
+    return (x > y) - (x < y);
+}
+
+static int push_pair(gs_sim *s, size_t *np, uint32_t i, uint32_t j)
+{
+    const double *x = s->s.pos;
+    double L = s->m.L, rl = s->m.sigma + s->skin;
+    double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1];
+    double ox = L * nearbyint(dx / L), oy = L * nearbyint(dy / L);
+    dx -= ox;
+    dy -= oy;
+    if (dx * dx + dy * dy >= rl * rl) return 0;
+    if (*np == s->pair_cap) {
+        size_t cap = s->pair_cap ? 2 * s->pair_cap : 1024;
+        gs_pair_entry *p = realloc(s->pair, cap * sizeof *p);
+        if (!p) return -1;
+        s->pair = p;
+        s->pair_cap = cap;
+    }
+    s->pair[(*np)++] = (gs_pair_entry){j, ox, oy};
+    return 0;
+}
+
+/* Grain pairs within sigma + skin, each once (in the list of the lower index). */
+static int build_pairs(gs_sim *s)
+{
+    uint32_t n = s->s.n;
+    size_t np = 0;
+    int nc = s->nc;
+    if (nc) {
+        for (int c = 0; c < nc * nc; c++) s->cell_start[c] = UINT32_MAX;
+        for (uint32_t i = n; i-- > 0;) {
+            int cx = (int)(wrap(s->s.pos[3 * i], s->m.L) / s->cell), cy = (int)(wrap(s->s.pos[3 * i + 1], s->m.L) / s->cell);
+            if (cx >= nc) cx = nc - 1;
+            if (cy >= nc) cy = nc - 1;
+            uint32_t c = (uint32_t)(cy * nc + cx);
+            s->cell_next[i] = s->cell_start[c];
+            s->cell_start[c] = i;
+        }
+    }
+    for (uint32_t i = 0; i < n; i++) {
+        s->pair_start[i] = (uint32_t)np;
+        if (!nc) {
+            for (uint32_t j = i + 1; j < n; j++)
+                if (push_pair(s, &np, i, j)) return -1;
+        } else {
+            int cx = (int)(wrap(s->s.pos[3 * i], s->m.L) / s->cell), cy = (int)(wrap(s->s.pos[3 * i + 1], s->m.L) / s->cell);
+            if (cx >= nc) cx = nc - 1;
+            if (cy >= nc) cy = nc - 1;
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int gx = (cx + dx + nc) % nc, gy = (cy + dy + nc) % nc;
+                    for (uint32_t j = s->cell_start[gy * nc + gx]; j != UINT32_MAX; j = s->cell_next[j])
+                        if (j > i && push_pair(s, &np, i, j)) return -1;
+                }
+        }
+        qsort(s->pair + s->pair_start[i], np - s->pair_start[i], sizeof *s->pair, cmp_pair);
+        if (np > UINT32_MAX) return -1;
+    }
+    s->pair_start[n] = (uint32_t)np;
+    return 0;
+}
+
+/* Scatterers within rc + skin of grain i, horizontally. 1: list full. */
+static int build_scat_one(gs_sim *s, uint32_t i)
+{
+    const gs_model *m = &s->m;
+    double L = m->L, rl = m->rc_scat + s->skin;
+    double xi = s->s.pos[3 * i], yi = s->s.pos[3 * i + 1];
+    double xw = wrap(xi, L), yw = wrap(yi, L);
+    int ns = s->ns;
+    int cx = (int)(xw / s->scell), cy = (int)(yw / s->scell);
+    if (cx >= ns) cx = ns - 1;
+    if (cy >= ns) cy = ns - 1;
+    int span = ns >= 3 ? 1 : 0;
+    gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
+    uint32_t cnt = 0;
+    for (int dy = -span; dy <= span; dy++)
+        for (int dx = -span; dx <= span; dx++) {
+            int gx = (cx + dx + ns) % ns, gy = (cy + dy + ns) % ns;
+            size_t g = (size_t)gy * ns + gx;
+            for (uint32_t q = s->sgrid_start[g]; q < s->sgrid_start[g + 1]; q++) {
+                uint32_t k = s->sgrid_index[q];
+                /* the image nearest the grain, computed from (k, image) alone
+                 * so that every build gives the same bits */
+                double X = s->s.sub[2 * k], Y = s->s.sub[2 * k + 1];
+                X += L * nearbyint((xi - X) / L);
+                Y += L * nearbyint((yi - Y) / L);
+                double ddx = xi - X, ddy = yi - Y;
+                if (ddx * ddx + ddy * ddy >= rl * rl) continue;
+                if (cnt == s->scat_cap) return 1;
+                list[cnt++] = (gs_scat_entry){k, X, Y};
+            }
+        }
+    qsort(list, cnt, sizeof *list, cmp_scat);
+    s->scat_count[i] = cnt;
+    return 0;
+}
+
+int gs_sim_build_lists(gs_sim *s)
+{
+    uint32_t n = s->s.n;
+    if (build_pairs(s)) return -1;
+    if (s->s.nsub) {
+        for (;;) {
+            if (!s->scat_cap) {
+                s->scat_cap = 16;
+                s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
+                if (!s->scat) return -1;
+            }
+            int full = 0;
+            for (uint32_t i = 0; i < n && !full; i++) full = build_scat_one(s, i);
+            if (!full) break;
+            /* storage that can overflow grows and retries */
+            s->scat_cap *= 2;
+            free(s->scat);
+            s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
+            if (!s->scat) return -1;
+        }
+    }
+    for (uint32_t i = 0; i < n; i++) {
+        s->ref[2 * i] = s->s.pos[3 * i];
+        s->ref[2 * i + 1] = s->s.pos[3 * i + 1];
+    }
+    s->rebuilds++;
+    return 0;
+}
+
+/* Lists stay valid while no grain has moved skin/2 horizontally: two grains
+ * can then have closed in by at most the skin. */
+static int lists_stale(const gs_sim *s)
+{
+    double lim = 0.25 * s->skin * s->skin;
+    for (uint32_t i = 0; i < s->s.n; i++) {
+        double dx = s->s.pos[3 * i] - s->ref[2 * i], dy = s->s.pos[3 * i + 1] - s->ref[2 * i + 1];
+        if (dx * dx + dy * dy > lim) return 1;
+    }
+    return 0;
 }
 
 /* Record a contact for the counters and the overlap guard. */
@@ -103,31 +262,12 @@ static int note(gs_sim *s, int type, double xi, uint32_t i, uint32_t j)
     return 0;
 }
 
-static void bin_grains(gs_sim *s)
-{
-    int nc = s->nc;
-    const double *x = s->s.pos;
-    uint32_t n = s->s.n;
-    const uint32_t none = UINT32_MAX;
-    for (int c = 0; c < nc * nc; c++) s->cell_start[c] = none;
-    for (uint32_t i = n; i-- > 0;) {
-        int cx = (int)(wrap(x[3 * i], s->m.L) / s->cell), cy = (int)(wrap(x[3 * i + 1], s->m.L) / s->cell);
-        if (cx >= nc) cx = nc - 1;
-        if (cy >= nc) cy = nc - 1;
-        uint32_t c = (uint32_t)(cy * nc + cx);
-        s->cell_of[i] = c;
-        s->cell_next[i] = s->cell_start[c];
-        s->cell_start[c] = i;
-    }
-}
-
-static void pair(gs_sim *s, uint32_t i, uint32_t j)
+static void pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
 {
     const gs_model *m = &s->m;
     const double *x = s->s.pos;
-    double d[3] = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
-    d[0] -= m->L * nearbyint(d[0] / m->L);
-    d[1] -= m->L * nearbyint(d[1] / m->L);
+    uint32_t j = e->j;
+    double d[3] = {x[3 * i] - x[3 * j] - e->ox, x[3 * i + 1] - x[3 * j + 1] - e->oy, x[3 * i + 2] - x[3 * j + 2]};
     double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     if (r2 >= m->sigma * m->sigma) return;
     double r = sqrt(r2), xi = m->sigma - r;
@@ -154,29 +294,8 @@ static void pair(gs_sim *s, uint32_t i, uint32_t j)
 
 static void grain_pairs(gs_sim *s)
 {
-    uint32_t n = s->s.n;
-    if (!s->nc) {
-        for (uint32_t i = 0; i < n; i++)
-            for (uint32_t j = i + 1; j < n; j++) pair(s, i, j);
-        return;
-    }
-    bin_grains(s);
-    int nc = s->nc;
-    /* half-shell stencil: own cell (j after i), then 4 of the 8 neighbours */
-    static const int off[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
-    for (int cy = 0; cy < nc; cy++)
-        for (int cx = 0; cx < nc; cx++) {
-            uint32_t c = (uint32_t)(cy * nc + cx);
-            for (uint32_t i = s->cell_start[c]; i != UINT32_MAX; i = s->cell_next[i]) {
-                for (uint32_t j = s->cell_next[i]; j != UINT32_MAX; j = s->cell_next[j]) pair(s, i, j);
-                for (int k = 0; k < 4; k++) {
-                    int ox = cx + off[k][0], oy = cy + off[k][1];
-                    ox = (ox + nc) % nc;
-                    oy = (oy + nc) % nc;
-                    for (uint32_t j = s->cell_start[oy * nc + ox]; j != UINT32_MAX; j = s->cell_next[j]) pair(s, i, j);
-                }
-            }
-        }
+    for (uint32_t i = 0; i < s->s.n; i++)
+        for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++) pair(s, i, &s->pair[q]);
 }
 
 /* Contacts of grain i with the floor, the ceiling and the scatterers. */
@@ -202,33 +321,20 @@ static void walls(gs_sim *s, uint32_t i, double zf, double vzf)
         note(s, GS_CEILING, R - hc, i, 0);
     }
     if (h >= m->rc_scat || s->s.nsub == 0) return;
-    /* scatterers: a grain this low may touch those within rc horizontally */
-    double L = m->L, rc2 = m->rc_scat * m->rc_scat;
-    double xw = wrap(x[0], L), yw = wrap(x[1], L);
-    int ns = s->ns;
-    int cx = (int)(xw / s->scell), cy = (int)(yw / s->scell);
-    if (cx >= ns) cx = ns - 1;
-    if (cy >= ns) cy = ns - 1;
-    int span = ns >= 3 ? 1 : 0;
-    for (int dy = -span; dy <= span; dy++)
-        for (int dx = -span; dx <= span; dx++) {
-            int gx = (cx + dx + ns) % ns, gy = (cy + dy + ns) % ns;
-            size_t g = (size_t)gy * ns + gx;
-            for (uint32_t q = s->sgrid_start[g]; q < s->sgrid_start[g + 1]; q++) {
-                uint32_t k = s->sgrid_index[q];
-                double d[3] = {xw - s->s.sub[2 * k], yw - s->s.sub[2 * k + 1], h};
-                d[0] -= L * nearbyint(d[0] / L);
-                d[1] -= L * nearbyint(d[1] / L);
-                double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                if (r2 >= rc2) continue;
-                double r = sqrt(r2), xi = m->rc_scat - r;
-                double n[3] = {d[0] / r, d[1] / r, d[2] / r};
-                double vrel[3] = {v[0] - R * (w[1] * n[2] - w[2] * n[1]), v[1] - R * (w[2] * n[0] - w[0] * n[2]),
-                                  v[2] - R * (w[0] * n[1] - w[1] * n[0]) - vzf};
-                gs_contact(m, GS_SCATTERER, xi, n, vrel, F, T);
-                note(s, GS_SCATTERER, xi, i, k);
-            }
-        }
+    /* scatterers: a grain this low may touch those of its list */
+    double rc2 = m->rc_scat * m->rc_scat;
+    const gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
+    for (uint32_t q = 0; q < s->scat_count[i]; q++) {
+        double d[3] = {x[0] - list[q].x, x[1] - list[q].y, h};
+        double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if (r2 >= rc2) continue;
+        double r = sqrt(r2), xi = m->rc_scat - r;
+        double n[3] = {d[0] / r, d[1] / r, d[2] / r};
+        double vrel[3] = {v[0] - R * (w[1] * n[2] - w[2] * n[1]), v[1] - R * (w[2] * n[0] - w[0] * n[2]),
+                          v[2] - R * (w[0] * n[1] - w[1] * n[0]) - vzf};
+        gs_contact(m, GS_SCATTERER, xi, n, vrel, F, T);
+        note(s, GS_SCATTERER, xi, i, list[q].k);
+    }
 }
 
 /* Forces and torques at time t from positions s->s.pos and predicted
@@ -252,6 +358,7 @@ static void forces(gs_sim *s, double t)
 int gs_sim_prime(gs_sim *s)
 {
     uint32_t n = s->s.n;
+    if (gs_sim_build_lists(s)) return -1;
     memcpy(s->vstar, s->s.vel, 3 * (size_t)n * sizeof(double));
     memcpy(s->wstar, s->s.omega, 3 * (size_t)n * sizeof(double));
     forces(s, (double)s->s.step * s->m.dt);
@@ -271,31 +378,45 @@ int gs_sim_step(gs_sim *s)
     const gs_model *m = &s->m;
     uint32_t n = s->s.n;
     double dt = m->dt, hdt2 = 0.5 * dt * dt, hdt = 0.5 * dt;
-    double *x = s->s.pos, *v = s->s.vel, *w = s->s.omega, *a = s->s.acc, *al = s->s.alpha;
+    double *restrict x = s->s.pos, *restrict v = s->s.vel, *restrict w = s->s.omega, *restrict a = s->s.acc,
+                   *restrict al = s->s.alpha, *restrict vs = s->vstar, *restrict ws = s->wstar;
     /* move and predict */
     for (size_t k = 0; k < 3 * (size_t)n; k++) {
         x[k] += v[k] * dt + a[k] * hdt2;
-        s->vstar[k] = v[k] + a[k] * dt;
+        vs[k] = v[k] + a[k] * dt;
     }
     if (m->any_friction)
-        for (size_t k = 0; k < 3 * (size_t)n; k++) s->wstar[k] = w[k] + al[k] * dt;
+        for (size_t k = 0; k < 3 * (size_t)n; k++) ws[k] = w[k] + al[k] * dt;
     s->s.step++;
+    if (lists_stale(s) && gs_sim_build_lists(s)) {
+        s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+        return s->fail.code;
+    }
     forces(s, (double)s->s.step * dt);
     /* correct */
-    double im = 1 / m->mass, iI = 1 / m->inertia;
-    for (uint32_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++) {
-            size_t k = 3 * (size_t)i + c;
-            double an = s->force[k] * im - (c == 2 ? m->gravity : 0);
-            v[k] += (a[k] + an) * hdt;
-            a[k] = an;
-            if (m->any_friction) {
-                double aln = s->torque[k] * iI;
-                w[k] += (al[k] + aln) * hdt;
-                al[k] = aln;
-            }
-            if (!isfinite(an) && !s->fail.code) s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
+    double im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity, check = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        double *ai = &a[3 * i], *vi = &v[3 * i];
+        const double *fi = &s->force[3 * i];
+        double ax = fi[0] * im, ay = fi[1] * im, az = fi[2] * im - g;
+        vi[0] += (ai[0] + ax) * hdt;
+        vi[1] += (ai[1] + ay) * hdt;
+        vi[2] += (ai[2] + az) * hdt;
+        ai[0] = ax, ai[1] = ay, ai[2] = az;
+        check += ax + ay + az; /* a NaN or infinity anywhere survives the sum */
+    }
+    if (m->any_friction)
+        for (size_t k = 0; k < 3 * (size_t)n; k++) {
+            double aln = s->torque[k] * iI;
+            w[k] += (al[k] + aln) * hdt;
+            al[k] = aln;
         }
+    if (!isfinite(check) && !s->fail.code)
+        for (uint32_t i = 0; i < n; i++)
+            if (!isfinite(a[3 * i]) || !isfinite(a[3 * i + 1]) || !isfinite(a[3 * i + 2])) {
+                s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
+                break;
+            }
     s->c.steps++;
     return s->fail.code;
 }

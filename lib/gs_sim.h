@@ -35,7 +35,24 @@ typedef struct {
     double overlap;     /* cm */
 } gs_failure;
 
-enum { GS_OK = 0, GS_EOVERLAP = 1, GS_ENAN = 2 };
+enum { GS_OK = 0, GS_EOVERLAP = 1, GS_ENAN = 2, GS_ENOMEM = 3 };
+
+/* Neighbour lists with a skin (Verlet lists), in the horizontal plane: the
+ * plates confine the grains to a layer, so only x and y decide who can meet.
+ * Lists are rebuilt when some grain has moved more than skin/2 since the last
+ * build.  Each entry carries the periodic image offset fixed at build time,
+ * so the step never wraps coordinates, and lists are sorted by index so that
+ * forces are summed in an order that does not depend on when the lists were
+ * built: a resumed run adds exactly the same numbers in the same order. */
+typedef struct {
+    uint32_t j;
+    double ox, oy; /* d = r_i - r_j - (ox, oy) is the minimum image */
+} gs_pair_entry;
+
+typedef struct {
+    uint32_t k;
+    double x, y;   /* scatterer centre in grain i's unwrapped frame */
+} gs_scat_entry;
 
 typedef struct {
     gs_model m;
@@ -43,26 +60,41 @@ typedef struct {
     gs_counters c;
     gs_failure fail;
     double max_overlap_frac; /* stop when xi > this * sigma */
+    double skin;             /* cm; 0 means the default */
     /* work arrays */
     double *force, *torque, *vstar, *wstar; /* 3 n */
     unsigned char *touched;                 /* per grain, this step */
-    /* grain cells (rebuilt every step) */
-    int nc;                   /* cells per side, 0 = all pairs */
+    /* neighbour lists */
+    double *ref;                  /* 2 n: horizontal positions at the last build */
+    uint32_t *pair_start;         /* n + 1, CSR into pair */
+    gs_pair_entry *pair;
+    size_t pair_cap;
+    uint32_t *scat_count;         /* n */
+    gs_scat_entry *scat;          /* n * scat_cap */
+    uint32_t scat_cap;
+    uint64_t rebuilds;
+    /* cell grid for building grain lists */
+    int nc;                       /* cells per side, 0 = all pairs */
     double cell;
-    uint32_t *cell_start, *cell_next, *cell_of;
+    uint32_t *cell_start, *cell_next;
     /* scatterer grid (fixed, floor frame) */
     int ns;
     double scell;
-    uint32_t *sgrid_start;    /* ns*ns + 1 */
-    uint32_t *sgrid_index;    /* nsub, sorted by cell */
+    uint32_t *sgrid_start;        /* ns*ns + 1 */
+    uint32_t *sgrid_index;        /* nsub, sorted by cell */
 } gs_sim;
 
 /* Allocate work arrays and build the scatterer grid for s->s (n, nsub and
  * their arrays set, model derived).  0 on success, -1 out of memory. */
 int gs_sim_init(gs_sim *s);
 void gs_sim_free(gs_sim *s);
-/* Accelerations at the current state (call once before the first step). */
+/* Neighbour lists and accelerations at the current state (call once before
+ * the first step, and after changing the state by hand).  0, or -1 when out
+ * of memory. */
 int gs_sim_prime(gs_sim *s);
+/* Rebuild the neighbour lists only (after restoring a checkpointed state,
+ * whose accelerations are already known).  0, or -1 when out of memory. */
+int gs_sim_build_lists(gs_sim *s);
 /* One step.  GS_OK, or a failure described in s->fail. */
 int gs_sim_step(gs_sim *s);
 /* Total mechanical energy (kinetic, rotational, gravitational, and the elastic

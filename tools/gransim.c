@@ -644,6 +644,7 @@ static void fail_report(run *r)
     write_checkpoint(r);
     int rc = gf_writer_close(r->w); /* keep the frames so far, with a proper end */
     (void)rc;
+    if (f->code == GS_ENOMEM) gt_die("step %llu: out of memory for the neighbour lists", (unsigned long long)f->step);
     if (f->code == GS_ENAN)
         gt_die("step %llu (t = %.9g s): grain %u has a non-finite acceleration; the frames so far are kept",
                (unsigned long long)f->step, (double)f->step * r->sim.m.dt, f->i);
@@ -736,8 +737,9 @@ int main(int argc, char **argv)
             r.sim.c.contacts[k] = ck.meta[M_C0 + k];
             memcpy(&r.sim.c.max_overlap[k], &ck.meta[M_O0 + k], 8);
         }
-    } else {
-        gs_sim_prime(&r.sim);
+        if (gs_sim_build_lists(&r.sim)) gt_die("out of memory");
+    } else if (gs_sim_prime(&r.sim)) {
+        gt_die("out of memory");
     }
     signal(SIGPIPE, SIG_IGN);
     signal(SIGINT, on_signal);
