@@ -100,6 +100,10 @@ int gf_scene_set(gf_scene *s, const char *key, const char *value)
 int gf_scene_set_double(gf_scene *s, const char *key, double value)
 {
     char buf[40];
+    if (value == floor(value) && fabs(value) < 1e15) {
+        snprintf(buf, sizeof buf, "%.0f", value); /* integers as integers: 252, not 2.5e+02 */
+        return gf_scene_set(s, key, buf);
+    }
     snprintf(buf, sizeof buf, "%.17g", value);
     /* Prefer the shortest form that reads back exactly: 0.44, not 0.44000000000000000 */
     for (int p = 1; p <= 17; p++) {

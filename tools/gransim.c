@@ -287,6 +287,13 @@ static void resolve(run *r, const gt_opts *o)
     put_num(r, "time", r->time);
     put_num(r, "every", r->every);
     put_str(r, "fields", gt_str(o, "fields"));
+    /* how the stream is encoded: a resumed run must write the same bytes */
+    put_str(r, "encoding", gt_str(o, "encoding"));
+    put_num(r, "quantum-pos", r->wo.quantum[GF_POS]);
+    put_num(r, "quantum-vel", r->wo.quantum[GF_VEL]);
+    put_num(r, "quantum-omega", r->wo.quantum[GF_OMEGA]);
+    put_num(r, "key-interval", r->wo.key_interval);
+    put_num(r, "level", r->wo.level);
     put_num(r, "seed", (double)r->seed);
     put_str(r, "rng", GT_RNG_NAME);
     put_num(r, "max-overlap", r->sim.max_overlap_frac);
@@ -671,9 +678,10 @@ static void apply_checkpoint_scene(gt_opts *o, const gf_scene *s)
                 gt_usage("--%s cannot change when resuming (the checkpoint has %s)", key, v ? v : "none");
             continue;
         }
+        if (!v) continue; /* not recorded (e.g. --mu, only a default for the mu-*): keep the default */
         free(o->value[i]);
-        o->value[i] = v ? strdup(v) : NULL;
-        o->given[i] = v ? 1 : 0;
+        o->value[i] = strdup(v);
+        o->given[i] = 1;
     }
 }
 
