@@ -3,6 +3,7 @@
 #   make                 build the library and every program into build/
 #   make check           build and run the whole test suite (TAP, via prove)
 #   make check SANITIZE=address,undefined   the same under sanitizers (build-san/)
+#   make demo            run the main pipeline on a small default scene (about a minute)
 #   make bench           speed measurements (not assertions), machine noted
 #   make install PREFIX=/usr/local   programs, libgframe, header, pkg-config, man pages
 #   make clean
@@ -42,7 +43,7 @@ PROGS := $(TOOLS:%=$(BIN)/%)
 TESTS := $(TEST_SRC:tests/%.c=$(O)/tests/%.t)
 BENCHES := $(BENCH_SRC:bench/%.c=$(O)/bench/%)
 
-.PHONY: all check check-long bench install uninstall clean deps checkman
+.PHONY: all check check-long demo bench install uninstall clean deps checkman
 all: $(O)/deps.ok $(O)/libgframe.a $(PROGS)
 
 # Headers we need and where they come from: install them when we can.
@@ -89,6 +90,9 @@ check-long: check
 
 checkman: all
 	@sh mk/checkman.sh $(BIN) $(TOOLS)
+
+demo: all
+	@sh mk/demo.sh $(BIN)
 
 bench: all $(BENCHES)
 	@sh bench/run.sh $(BIN) $(O)/bench

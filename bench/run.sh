@@ -61,3 +61,25 @@ elif /usr/bin/python3 -c 'import MDAnalysis' 2>/dev/null; then
 else
     echo "skipped: python3-mdanalysis is not installed (apt-get install python3-mdanalysis)"
 fi
+
+echo
+echo "== simulator: the paper's scene, dt = t_n/100, one core, against LAMMPS in the same run"
+echo "(gransim: 0.3 s simulated after placement; LAMMPS: bench/lammps, transient phase without output, 0.1 s)"
+printf '%-6s %-5s %12s %14s %16s %12s\n' phi N "ns/grain-step" "gransim s/s" "LAMMPS s/s" "ratio"
+for pair in "0.15 252" "0.35 588"; do
+    set -- $pair
+    phi=$1 n=$2
+    g=$("$BIN/gransim" --substrate "$D/sub.gfr" --n "$n" --transient 0.3 --time 0 --every 0.3 --seed 5 -o /dev/null 2>&1 |
+        awk '/ns per grain-step/ { for (i = 1; i <= NF; i++) { if ($i == "ns") ns = $(i - 1); if ($i == "simulated") r = $(i - 1) } }
+             END { printf "%s %.4g", ns, 1 / r }')
+    ns=${g% *} gw=${g#* }
+    if command -v lmp >/dev/null 2>&1; then
+        lw=$(sh "$HERE/lammps/run.sh" -n -s 5 phi="$phi" ttrans=0.1 trec=0.01 tdump=0.01 2>&1 |
+            awk '/^run.sh: transient/ { for (i = 1; i <= NF; i++) if ($i == "wall" && $(i + 1) == "s") w = $(i - 1) } END { print w }')
+        ratio=$(awk -v a="$lw" -v b="$gw" 'BEGIN { printf "%.1fx", a / b }')
+    else
+        lw="(no lmp)" ratio=-
+    fi
+    printf '%-6s %-5s %12s %14s %16s %12s\n' "$phi" "$n" "$ns" "$gw" "$lw" "$ratio"
+done
+echo "(s/s: wall seconds per simulated second; LAMMPS: apt-get install lammps)"
