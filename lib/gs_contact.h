@@ -22,7 +22,8 @@ static inline void gs_contact(const gs_model *m, int type, double xi, const doub
                               double F[3], double T[3])
 {
     double vn = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
-    double fn = m->kappa[type] * xi - m->gamma[type] * vn;
+    double fn = m->kappa[type] * xi;
+    if (m->gamma[type] != 0) fn -= m->gamma[type] * vn; /* no damping term for e_n = 1 */
     if (fn <= 0) return; /* the clamp: a contact never pulls */
     F[0] += fn * n[0];
     F[1] += fn * n[1];

@@ -434,7 +434,7 @@ static void write_checkpoint(run *r)
     int rc = gf_writer_flush(r->w);
     if (rc) gt_die("%s: %s", r->output, gf_strerror(rc));
     /* the output bytes the checkpoint vouches for must be on disk first */
-    if (r->out_fd != 1 && fsync(r->out_fd)) gt_die("%s: %s", r->output, strerror(errno));
+    if (r->out_fd != 1 && fsync(r->out_fd) && errno != EINVAL) gt_die("%s: %s", r->output, strerror(errno));
     gf_writer_position(r->w, &bytes, &crc);
     size_t m = 3 * (size_t)s->n;
     unsigned char *state = malloc(5 * m * 8 + 1);
@@ -790,7 +790,8 @@ int main(int argc, char **argv)
     int rc = gf_writer_close(r.w);
     if (rc == GF_EPIPE) return GT_EXIT_OK;
     if (rc) gt_die("%s: %s", r.output, gf_strerror(rc));
-    if (r.out_fd != 1 && (fsync(r.out_fd) || close(r.out_fd))) gt_die("%s: %s", r.output, strerror(errno));
+    /* fsync: EINVAL means a device such as /dev/null, nothing to make durable */
+    if (r.out_fd != 1 && ((fsync(r.out_fd) && errno != EINVAL) || close(r.out_fd))) gt_die("%s: %s", r.output, strerror(errno));
     if (tty) fputc('\n', stderr);
     if (!r.quiet) report_end(&r, wall() - r.wall0);
     gs_sim_free(&r.sim);
