@@ -104,6 +104,41 @@ void gt_close_stdout(void);
 
 /* Open a reader over argv-style inputs (none means stdin); exits 1 on error. */
 gf_reader *gt_open_inputs(char **paths, int npaths);
+/* A time window over a trajectory: --from and --to in seconds (the same
+ * options in every tool that reads frames), and --every k (keep every k-th
+ * frame) when the tool's table has it. */
+#define GT_WINDOW_PARAMS                                                           \
+    {"from", GT_NUM, NULL, "s", "first frame time to use (default: the first)", 0}, \
+    {"to", GT_NUM, NULL, "s", "last frame time to use (default: the last)", 0}
+typedef struct {
+    double from, to;
+    long every;
+    int have_from, have_to;
+    long seen;
+} gt_window;
+void gt_window_init(gt_window *w, const gt_opts *o);
+/* Next frame in the window: GF_OK, GF_END, or a reader error.  The first call
+ * seeks to --from (by the index on a seekable file).  Frames after --to are
+ * read on without decoding, so damage in them is still reported. */
+int gt_window_next(gf_reader *r, gt_window *w, gf_frame *f);
+
+/* Realisations: without --ensemble every input is one trajectory (files in
+ * order); with it each argument is one realisation, and an argument may name
+ * a file group "a.gfr,b.gfr" read as one trajectory.  Fills *groups with
+ * ngroups arrays of paths (free with gt_groups_free). */
+typedef struct {
+    char **paths;
+    int n;
+} gt_group;
+gt_group *gt_groups(char **args, int nargs, int ensemble, int *ngroups);
+void gt_groups_free(gt_group *g, int ngroups);
+
+/* The '#' header of a text table: the program and version, the command line,
+ * the inputs with their scene parameters and history (provenance travels with
+ * the data), then a line naming the columns with their units. */
+void gt_table_header(FILE *f, int argc, char **argv, const gt_group *groups, int ngroups, const gf_scene *scene,
+                     const char *columns);
+
 /* Writer options from the common --encoding / --quantum-* / --level / --key
  * parameters when the table has them. */
 void gt_write_opts(const gt_opts *o, gf_write_opts *w);

@@ -23,10 +23,7 @@
 #include "gframe.h"
 #include "gtool.h"
 
-#define WINDOW_PARAMS                                                                          \
-    {"from", GT_NUM, NULL, "s", "first frame time to use (default: the first)", 0},            \
-    {"to", GT_NUM, NULL, "s", "last frame time to use (default: the last)", 0},                 \
-    {"every", GT_INT, "1", "", "keep every k-th frame of the window", 0}
+#define WINDOW_PARAMS GT_WINDOW_PARAMS, {"every", GT_INT, "1", "", "keep every k-th frame of the window", 0}
 
 #define ENCODE_PARAMS                                                                          \
     {"encoding", GT_STR, "quant", "", "f64, f32 or quant, or per field: pos=quant,vel=f32", 0}, \
@@ -79,46 +76,6 @@ static const struct sub {
 } *current;
 
 /* ---- shared pieces ----------------------------------------------------- */
-
-typedef struct {
-    double from, to;
-    long every;
-    int have_from, have_to;
-    long seen;
-} window;
-
-static void window_from_opts(window *w, const gt_opts *o)
-{
-    memset(w, 0, sizeof *w);
-    w->have_from = gt_str(o, "from") != NULL;
-    w->have_to = gt_str(o, "to") != NULL;
-    w->from = w->have_from ? gt_num(o, "from", -INFINITY, INFINITY) : -INFINITY;
-    w->to = w->have_to ? gt_num(o, "to", -INFINITY, INFINITY) : INFINITY;
-    w->every = gt_int(o, "every", 1, 1000000000);
-    if (w->from > w->to) gt_usage("--from %g is after --to %g", w->from, w->to);
-}
-
-/* Next frame of the window: GF_OK, GF_END, or an error (the tool then dies). */
-static int window_next(gf_reader *r, window *w, gf_frame *f)
-{
-    if (w->seen == 0 && w->have_from) {
-        int rc = gf_reader_seek_time(r, w->from);
-        if (rc) return rc;
-    }
-    for (;;) {
-        int rc = gf_reader_next_frame(r, f);
-        if (rc) return rc;
-        double slack = 1e-9 * fmax(1, fabs(w->to));
-        if (f->time > w->to + slack) {
-            /* the rest lies outside: still read to the end so damage is seen */
-            gf_reader_want(r, 0);
-            gf_frame g;
-            while ((rc = gf_reader_next_frame(r, &g)) == GF_OK) {}
-            return rc;
-        }
-        if (w->seen++ % w->every == 0) return GF_OK;
-    }
-}
 
 static FILE *open_text_output(const char *path, gt_output *out)
 {
@@ -276,8 +233,8 @@ static int run_cat(gt_opts *o, int argc, char **argv)
 {
     unsigned fields;
     if (gf_fields_from_list(gt_str(o, "fields"), &fields)) gt_usage("--fields: unknown field in '%s'", gt_str(o, "fields"));
-    window win;
-    window_from_opts(&win, o);
+    gt_window win;
+    gt_window_init(&win, o);
     gf_write_opts wo;
     gt_write_opts(o, &wo);
     gf_reader *r = gt_open_inputs(o->args, o->nargs);
@@ -287,7 +244,7 @@ static int run_cat(gt_opts *o, int argc, char **argv)
     /* Unless told otherwise, keep each field's encoding and quantum as the
      * input has them: re-encoding is a choice, never a side effect. */
     gf_frame f;
-    int rc = window_next(r, &win, &f);
+    int rc = gt_window_next(r, &win, &f);
     gf_reader_stats st;
     gf_reader_get_stats(r, &st);
     static const char *const qkeys[GF_NFIELDS] = {"quantum-pos", "quantum-vel", "quantum-omega"};
@@ -301,7 +258,7 @@ static int run_cat(gt_opts *o, int argc, char **argv)
     uint32_t ns = gf_reader_substrate(r, &xy);
     int wrc = ns ? gf_writer_put_substrate(w, ns, xy) : GF_OK;
     if (wrc) writer_failed(w, &out, wrc);
-    for (; rc == GF_OK; rc = window_next(r, &win, &f)) {
+    for (; rc == GF_OK; rc = gt_window_next(r, &win, &f)) {
         f.fields &= fields;
         rc = gf_writer_put_frame(w, &f);
         if (rc) writer_failed(w, &out, rc);
@@ -344,8 +301,8 @@ static int run_dump(gt_opts *o, int argc, char **argv)
     (void)argc, (void)argv;
     unsigned fields;
     if (gf_fields_from_list(gt_str(o, "fields"), &fields)) gt_usage("--fields: unknown field in '%s'", gt_str(o, "fields"));
-    window win;
-    window_from_opts(&win, o);
+    gt_window win;
+    gt_window_init(&win, o);
     long only = gt_str(o, "particle") ? gt_int(o, "particle", 0, GF_MAX_PARTICLES - 1) : -1;
     gf_reader *r = gt_open_inputs(o->args, o->nargs);
     gt_output out;
@@ -369,7 +326,7 @@ static int run_dump(gt_opts *o, int argc, char **argv)
     gf_frame f;
     int rc;
     int checked = 0;
-    while ((rc = window_next(r, &win, &f)) == GF_OK) {
+    while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
         if (!checked) {
             if (only >= (long)f.n) gt_die("--particle %ld: the stream has %u grains", only, f.n);
             if (all) fields &= f.fields;
@@ -644,8 +601,8 @@ static double scene_num(const gf_scene *s, const char *key, double def)
 static int run_xyz(gt_opts *o, int argc, char **argv)
 {
     (void)argc, (void)argv;
-    window win;
-    window_from_opts(&win, o);
+    gt_window win;
+    gt_window_init(&win, o);
     int unwrapped = gt_flag(o, "unwrapped"), with_sub = gt_flag(o, "substrate");
     gf_reader *r = gt_open_inputs(o->args, o->nargs);
     gf_reader_want(r, GF_FIELD_BIT(GF_POS) | GF_FIELD_BIT(GF_VEL));
@@ -659,7 +616,7 @@ static int run_xyz(gt_opts *o, int argc, char **argv)
     FILE *fp = open_text_output(gt_str(o, "output"), &out);
     gf_frame f;
     int rc;
-    while ((rc = window_next(r, &win, &f)) == GF_OK) {
+    while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
         int hv = (f.fields & GF_FIELD_BIT(GF_VEL)) != 0;
         if (!(f.fields & GF_FIELD_BIT(GF_POS))) gt_die("the stream has no positions");
         fprintf(fp, "%u\n", f.n + ns);

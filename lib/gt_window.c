@@ -1,0 +1,109 @@
+/* gt_window.c -- what the tools that read trajectories share: the time
+ * window, realisations for ensembles, and the header of text tables. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gtool.h"
+
+static int has_param(const gt_opts *o, const char *key)
+{
+    for (const gt_param *p = o->tool->params; p->key; p++)
+        if (!strcmp(p->key, key)) return 1;
+    return 0;
+}
+
+void gt_window_init(gt_window *w, const gt_opts *o)
+{
+    memset(w, 0, sizeof *w);
+    w->have_from = gt_str(o, "from") != NULL;
+    w->have_to = gt_str(o, "to") != NULL;
+    w->from = w->have_from ? gt_num(o, "from", -INFINITY, INFINITY) : -INFINITY;
+    w->to = w->have_to ? gt_num(o, "to", -INFINITY, INFINITY) : INFINITY;
+    w->every = has_param(o, "every") ? gt_int(o, "every", 1, 1000000000) : 1;
+    if (w->from > w->to) gt_usage("--from %g is after --to %g", w->from, w->to);
+}
+
+int gt_window_next(gf_reader *r, gt_window *w, gf_frame *f)
+{
+    if (w->seen == 0 && w->have_from) {
+        int rc = gf_reader_seek_time(r, w->from);
+        if (rc) return rc;
+    }
+    for (;;) {
+        int rc = gf_reader_next_frame(r, f);
+        if (rc) return rc;
+        double slack = 1e-9 * fmax(1, fabs(w->to));
+        if (f->time > w->to + slack) {
+            gf_reader_want(r, 0);
+            gf_frame g;
+            while ((rc = gf_reader_next_frame(r, &g)) == GF_OK) {}
+            return rc;
+        }
+        if (w->seen++ % w->every == 0) return GF_OK;
+    }
+}
+
+gt_group *gt_groups(char **args, int nargs, int ensemble, int *ngroups)
+{
+    static char dash[] = "-";
+    static char *stdin_only[] = {dash};
+    if (nargs == 0) {
+        args = stdin_only;
+        nargs = 1;
+    }
+    int ng = ensemble ? nargs : 1;
+    gt_group *g = calloc((size_t)ng, sizeof *g);
+    if (!g) gt_die("out of memory");
+    if (!ensemble) {
+        g[0].paths = calloc((size_t)nargs, sizeof(char *));
+        if (!g[0].paths) gt_die("out of memory");
+        for (int i = 0; i < nargs; i++)
+            if (!(g[0].paths[i] = strdup(args[i]))) gt_die("out of memory");
+        g[0].n = nargs;
+    } else {
+        for (int i = 0; i < nargs; i++) {
+            int parts = 1;
+            for (const char *p = args[i]; *p; p++) parts += *p == ',';
+            g[i].paths = calloc((size_t)parts, sizeof(char *));
+            if (!g[i].paths) gt_die("out of memory");
+            char *copy = strdup(args[i]), *save = NULL;
+            if (!copy) gt_die("out of memory");
+            for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save))
+                if (!(g[i].paths[g[i].n++] = strdup(tok))) gt_die("out of memory");
+            free(copy);
+            if (g[i].n == 0) gt_usage("empty realisation '%s'", args[i]);
+        }
+    }
+    *ngroups = ng;
+    return g;
+}
+
+void gt_groups_free(gt_group *g, int ngroups)
+{
+    for (int i = 0; i < ngroups; i++) {
+        for (int k = 0; k < g[i].n; k++) free(g[i].paths[k]);
+        free(g[i].paths);
+    }
+    free(g);
+}
+
+void gt_table_header(FILE *f, int argc, char **argv, const gt_group *groups, int ngroups, const gf_scene *scene,
+                     const char *columns)
+{
+    fprintf(f, "# %s (granular %s)\n# command:", gt_prog(), GT_VERSION);
+    for (int i = 0; i < argc; i++) fprintf(f, " %s", argv[i]);
+    fputc('\n', f);
+    for (int g = 0; g < ngroups; g++) {
+        fprintf(f, "# input%s:", ngroups > 1 ? " realisation" : "");
+        for (int k = 0; k < groups[g].n; k++) fprintf(f, " %s", groups[g].paths[k]);
+        fputc('\n', f);
+    }
+    if (scene) {
+        for (size_t i = 0; i < gf_scene_count(scene); i++)
+            fprintf(f, "# scene: %s = %s\n", gf_scene_key(scene, i), gf_scene_value(scene, i));
+        for (size_t i = 0; i < gf_scene_history_count(scene); i++)
+            fprintf(f, "# history: %s\n", gf_scene_history(scene, i));
+    }
+    fprintf(f, "# columns: %s\n", columns);
+}
