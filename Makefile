@@ -43,6 +43,7 @@ PROGS := $(TOOLS:%=$(BIN)/%)
 TESTS := $(TEST_SRC:tests/%.c=$(O)/tests/%.t)
 BENCHES := $(BENCH_SRC:bench/%.c=$(O)/bench/%)
 
+.SECONDARY:
 .PHONY: all check check-long demo bench install uninstall clean deps checkman
 all: $(O)/deps.ok $(O)/libgframe.a $(PROGS)
 

@@ -15,9 +15,13 @@
 
 /* Linear spring-dashpot clamped to be repulsive, F_n = max(0, kappa xi +
  * gamma xi_dot) n with xi_dot = -(v_rel . n); dynamic Coulomb friction
- * F_t = -mu |F_n| v_t / |v_t|, capped (GS_FRICTION_CAPPED) so that one step
- * cannot reverse v_t: |F_t| <= m_t |v_t| / dt.  Torque on i: (-R n) x F_t.
- * Adds to F[3] and T[3]. */
+ * F_t = -mu |F_n| v_t / |v_t|, capped (GS_FRICTION_CAPPED) by a viscous force
+ * c m_t |v_t| / dt that would remove the fraction c of the sliding velocity
+ * in one step.  With the velocity predictor the slip then relaxes by the
+ * factor ~(1 - c) a step; c = 1 would leave an undamped mode that flips the
+ * force every step, and a grain with k contacts multiplies the gain by up to
+ * about k (2.8 in the hollow of three scatterers), so c = GS_FRICTION_C
+ * keeps every case damped.  Torque on i: (-R n) x F_t.  Adds to F and T. */
 static inline void gs_contact(const gs_model *m, int type, double xi, const double n[3], const double vrel[3],
                               double F[3], double T[3])
 {
@@ -35,7 +39,7 @@ static inline void gs_contact(const gs_model *m, int type, double xi, const doub
     if (vts == 0) return;
     double ft = mu * fn;
     if (m->friction == GS_FRICTION_CAPPED) {
-        double cap = m->mt[type] * vts / m->dt;
+        double cap = GS_FRICTION_C * m->mt[type] * vts / m->dt;
         if (ft > cap) ft = cap;
     }
     double s = -ft / vts;

@@ -33,9 +33,13 @@
 /* Contact types: each has its own e_n, mu and effective mass. */
 enum { GS_SPHERE = 0, GS_SCATTERER = 1, GS_FLOOR = 2, GS_CEILING = 3, GS_NTYPES = 4 };
 
+/* The regularised friction's gain: the fraction of the sliding velocity the
+ * capped force may remove in one step (gs_contact.h says why 0.1). */
+#define GS_FRICTION_C 0.1
+
 /* How Coulomb friction treats v_t -> 0 (see gransim(1)). */
 enum {
-    GS_FRICTION_CAPPED = 0, /* |F_t| <= m_t |v_t| / dt: never reverses v_t in one step */
+    GS_FRICTION_CAPPED = 0, /* |F_t| <= c m_t |v_t| / dt: slip relaxes over ~1/c steps */
     GS_FRICTION_PURE = 1    /* F_t = -mu |F_n| v_t/|v_t| always: chatters at v_t ~ 0 */
 };
 

@@ -443,9 +443,17 @@ double gs_sim_energy(gs_sim *s)
         }
     double zf = gs_floor_z(m, (double)s->s.step * m->dt);
     for (uint32_t i = 0; i < s->s.n; i++) {
-        double h = s->s.pos[3 * i + 2] - zf, hc = zf + m->gap - s->s.pos[3 * i + 2];
+        const double *x = &s->s.pos[3 * i];
+        double h = x[2] - zf, hc = zf + m->gap - x[2];
         if (h < m->radius) e += 0.5 * m->kappa[GS_FLOOR] * (m->radius - h) * (m->radius - h);
         if (hc < m->radius) e += 0.5 * m->kappa[GS_CEILING] * (m->radius - hc) * (m->radius - hc);
+        for (uint32_t k = 0; k < s->s.nsub; k++) {
+            double dx = x[0] - s->s.sub[2 * k], dy = x[1] - s->s.sub[2 * k + 1];
+            dx -= m->L * nearbyint(dx / m->L);
+            dy -= m->L * nearbyint(dy / m->L);
+            double r = sqrt(dx * dx + dy * dy + h * h);
+            if (r < m->rc_scat) e += 0.5 * m->kappa[GS_SCATTERER] * (m->rc_scat - r) * (m->rc_scat - r);
+        }
     }
     return e;
 }

@@ -50,7 +50,7 @@ static const gt_param params[] = {
     {"mu-scatterer", GT_NUM, NULL, "", "friction sphere-scatterer (default: --mu)", 0},
     {"mu-floor", GT_NUM, NULL, "", "friction sphere-floor (default: --mu)", 0},
     {"mu-ceiling", GT_NUM, NULL, "", "friction sphere-ceiling (default: --mu)", 0},
-    {"friction", GT_STR, "capped", "", "capped: |F_t| never reverses v_t in one step; pure: the plain Coulomb law", 0},
+    {"friction", GT_STR, "capped", "", "capped: |F_t| <= 0.1 m_t |v_t| / dt, so sliding stops without chatter; pure: the plain Coulomb law", 0},
     {"gravity", GT_NUM, "981", "cm/s^2", "gravitational acceleration", 0},
     {"dt", GT_NUM, NULL, "s", "time step (default t_n/100)", 0},
     {"transient", GT_NUM, "10", "s", "simulated time before recording starts", 0},
@@ -332,14 +332,42 @@ static void place_random(run *r)
     const gs_model *m = &r->sim.m;
     double zlo = (s->nsub ? m->rc_scat : m->radius) + 1e-3 * m->sigma;
     double zhi = m->gap - m->radius - 1e-3 * m->sigma;
-    if (zhi < zlo) zlo = zhi = m->gap / 2;
+    int low = zhi < zlo;
+    if (low) zlo = zhi = m->gap / 2;
     /* a coarse grid of sigma-wide cells makes each check O(1) */
     int nc = (int)floor(m->L / m->sigma);
     if (nc < 1) nc = 1;
     double cell = m->L / nc;
+    /* with fewer than 3 cells a side the 3 x 3 neighbourhood would visit
+     * some cells twice and miss others: visit every cell instead */
+    int span = nc < 3 ? nc : 3, off = nc < 3 ? 0 : 1;
     uint32_t *head = malloc((size_t)nc * nc * sizeof(uint32_t)), *next = malloc(((size_t)s->n + 1) * sizeof(uint32_t));
     if (!head || !next) gt_die("out of memory");
     for (size_t c = 0; c < (size_t)nc * nc; c++) head[c] = UINT32_MAX;
+    /* A gap too small for grains to pass over the scatterers puts them half
+     * way up, where they must also keep clear of every scatterer: a grid of
+     * the scatterers, cells at least the horizontal reach wide. */
+    double reach2 = m->rc_scat * m->rc_scat - zlo * zlo;
+    int check_sub = low && s->nsub && reach2 > 0;
+    int ns = check_sub ? (int)floor(m->L / sqrt(reach2)) : 1;
+    if (ns < 1) ns = 1;
+    if (ns > 4096) ns = 4096;
+    double scell = m->L / ns;
+    int sspan = ns < 3 ? ns : 3, soff = ns < 3 ? 0 : 1;
+    uint32_t *shead = NULL, *snext = NULL;
+    if (check_sub) {
+        shead = malloc((size_t)ns * ns * sizeof(uint32_t));
+        snext = malloc((size_t)s->nsub * sizeof(uint32_t));
+        if (!shead || !snext) gt_die("out of memory");
+        for (size_t c = 0; c < (size_t)ns * ns; c++) shead[c] = UINT32_MAX;
+        for (uint32_t k = 0; k < s->nsub; k++) {
+            double sx = s->sub[2 * k] - m->L * floor(s->sub[2 * k] / m->L);
+            double sy = s->sub[2 * k + 1] - m->L * floor(s->sub[2 * k + 1] / m->L);
+            int c = ((int)(sy / scell) % ns) * ns + (int)(sx / scell) % ns;
+            snext[k] = shead[c];
+            shead[c] = k;
+        }
+    }
     double v0 = m->amplitude * m->w;
     for (uint32_t i = 0; i < s->n; i++) {
         int placed = 0;
@@ -347,17 +375,29 @@ static void place_random(run *r)
             double x = gt_rng_uniform(&r->rng) * m->L, y = gt_rng_uniform(&r->rng) * m->L;
             double z = zlo + gt_rng_uniform(&r->rng) * (zhi - zlo);
             int cx = (int)(x / cell) % nc, cy = (int)(y / cell) % nc, clash = 0;
-            for (int dy = -1; dy <= 1 && !clash; dy++)
-                for (int dx = -1; dx <= 1 && !clash; dx++) {
-                    int gx = (cx + dx + nc) % nc, gy = (cy + dy + nc) % nc;
+            for (int dy = 0; dy < span && !clash; dy++)
+                for (int dx = 0; dx < span && !clash; dx++) {
+                    int gx = nc < 3 ? dx : (cx + dx - off + nc) % nc, gy = nc < 3 ? dy : (cy + dy - off + nc) % nc;
                     for (uint32_t j = head[gy * nc + gx]; j != UINT32_MAX && !clash; j = next[j]) {
                         double ddx = x - s->pos[3 * j], ddy = y - s->pos[3 * j + 1], ddz = z - s->pos[3 * j + 2];
                         ddx -= m->L * nearbyint(ddx / m->L);
                         ddy -= m->L * nearbyint(ddy / m->L);
                         if (ddx * ddx + ddy * ddy + ddz * ddz < m->sigma * m->sigma) clash = 1;
                     }
-                    if (nc < 3) break;
                 }
+            if (check_sub) {
+                int sx = (int)(x / scell) % ns, sy = (int)(y / scell) % ns;
+                for (int dy = 0; dy < sspan && !clash; dy++)
+                    for (int dx = 0; dx < sspan && !clash; dx++) {
+                        int gx = ns < 3 ? dx : (sx + dx - soff + ns) % ns, gy = ns < 3 ? dy : (sy + dy - soff + ns) % ns;
+                        for (uint32_t k = shead[gy * ns + gx]; k != UINT32_MAX && !clash; k = snext[k]) {
+                            double ddx = x - s->sub[2 * k], ddy = y - s->sub[2 * k + 1];
+                            ddx -= m->L * nearbyint(ddx / m->L);
+                            ddy -= m->L * nearbyint(ddy / m->L);
+                            if (ddx * ddx + ddy * ddy < reach2) clash = 1;
+                        }
+                    }
+            }
             if (clash) continue;
             s->pos[3 * i] = x, s->pos[3 * i + 1] = y, s->pos[3 * i + 2] = z;
             next[i] = head[cy * nc + cx];
@@ -370,6 +410,8 @@ static void place_random(run *r)
     }
     free(head);
     free(next);
+    free(shead);
+    free(snext);
 }
 
 static void load_init(run *r, const char *path)
@@ -398,6 +440,11 @@ static void load_init(run *r, const char *path)
         if (z < 0 || z > md->gap)
             gt_die("%s: grain %u is at z = %g, outside the plates [0, %g]", path, i, z, md->gap);
     }
+    /* only the first frame is used, but a damaged stream is refused, as a
+     * damaged substrate is: read on to the end without decoding */
+    gf_reader_want(rd, 0);
+    while ((rc = gf_reader_next_frame(rd, &f)) == GF_OK) {}
+    if (rc != GF_END) gt_die_reader(rd, rc);
     gf_reader_close(rd);
 }
 
@@ -425,14 +472,17 @@ static void get_le_doubles(double *v, const unsigned char *p, size_t n)
 enum { M_STEP, M_FRAME, M_BYTES, M_CRC, M_RNG0, M_RNG1, M_RNG2, M_RNG3, M_CSTEPS, M_CGS, M_CGSC, M_C0, M_C1, M_C2, M_C3,
        M_O0, M_O1, M_O2, M_O3, M_COUNT };
 
-static void write_checkpoint(run *r)
+/* Returns GF_EPIPE when the reader of standard output has gone away (the
+ * checkpoint is still written: the run can go on into a file with -o), else
+ * GF_OK; any other failure exits. */
+static int write_checkpoint(run *r)
 {
-    if (!r->checkpoint) return;
+    if (!r->checkpoint) return GF_OK;
     gs_state *s = &r->sim.s;
     uint64_t bytes = 0;
     uint32_t crc = 0;
-    int rc = gf_writer_flush(r->w);
-    if (rc) gt_die("%s: %s", r->output, gf_strerror(rc));
+    int flushed = gf_writer_flush(r->w), rc;
+    if (flushed && flushed != GF_EPIPE) gt_die("%s: %s", r->output, gf_strerror(flushed));
     /* the output bytes the checkpoint vouches for must be on disk first */
     if (r->out_fd != 1 && fsync(r->out_fd) && errno != EINVAL) gt_die("%s: %s", r->output, strerror(errno));
     gf_writer_position(r->w, &bytes, &crc);
@@ -458,7 +508,13 @@ static void write_checkpoint(run *r)
     for (int i = 0; i < M_COUNT; i++)
         for (int b = 0; b < 8; b++) metab[8 * i + b] = (unsigned char)(meta[i] >> (8 * b));
     const char *outname = r->out_fd == 1 ? "-" : r->output;
-    gf_item items[3] = {{"state", state, 5 * m * 8}, {"meta", metab, sizeof metab}, {"output", outname, strlen(outname)}};
+    /* the cadence, so that a resumed run goes on checkpointing as often */
+    unsigned char everyb[8];
+    put_le_doubles(everyb, &r->ckpt_every, 1);
+    gf_item items[4] = {{"state", state, 5 * m * 8},
+                        {"meta", metab, sizeof metab},
+                        {"output", outname, strlen(outname)},
+                        {"checkpoint-every", everyb, sizeof everyb}};
 
     size_t len = strlen(r->checkpoint) + 16;
     char *tmp = malloc(len), *prev = malloc(len);
@@ -474,7 +530,7 @@ static void write_checkpoint(run *r)
     gf_writer *cw;
     rc = gf_writer_open(&cw, fd, tmp, r->scene, &co);
     if (!rc && s->nsub) rc = gf_writer_put_substrate(cw, s->nsub, s->sub);
-    if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, 3);
+    if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, 4);
     if (!rc) rc = gf_writer_close(cw);
     else gf_writer_abandon(cw);
     if (rc) gt_die("cannot write checkpoint %s: %s", tmp, gf_strerror(rc));
@@ -486,6 +542,7 @@ static void write_checkpoint(run *r)
     free(tmp);
     free(prev);
     free(state);
+    return flushed;
 }
 
 /* Read a checkpoint: its scene becomes the run's parameters (options the
@@ -498,11 +555,17 @@ typedef struct {
     gf_scene *scene;
     double *sub;
     uint32_t nsub;
+    double every;     /* --checkpoint-every of the run that wrote it */
+    int have_every;
 } checkpoint;
 
 static void read_checkpoint(const char *path, checkpoint *ck)
 {
     memset(ck, 0, sizeof *ck);
+    struct stat st;
+    if (stat(path, &st))
+        gt_die("cannot resume from checkpoint %s: %s%s", path, strerror(errno),
+               errno == ENOENT ? " (if the run never wrote one, start it again)" : "");
     gf_reader *rd = NULL;
     const char *paths[] = {path};
     int rc = gf_reader_open(&rd, paths, 1);
@@ -538,6 +601,9 @@ static void read_checkpoint(const char *path, checkpoint *ck)
                     for (int b = 7; b >= 0; b--) ck->meta[k] = (ck->meta[k] << 8) | p[8 * k + b];
             } else if (!strcmp(it[i].name, "output")) {
                 ck->output = strndup(it[i].data, it[i].size);
+            } else if (!strcmp(it[i].name, "checkpoint-every") && it[i].size == 8) {
+                get_le_doubles(&ck->every, it[i].data, 1);
+                ck->have_every = isfinite(ck->every) && ck->every >= 0;
             }
         }
         found = 1;
@@ -548,6 +614,15 @@ static void read_checkpoint(const char *path, checkpoint *ck)
 }
 
 /* ---- output ------------------------------------------------------------ */
+
+/* 1 when both names are the same file (./b.gfr and b.gfr), so a resume into
+ * it continues it instead of starting it anew. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (!strcmp(a, b)) return 1;
+    return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
 
 static void open_output(run *r, const gt_opts *o, int argc, char **argv, const checkpoint *ck)
 {
@@ -561,7 +636,7 @@ static void open_output(run *r, const gt_opts *o, int argc, char **argv, const c
         gt_output_open(&r->out, NULL, 1);
         r->out_fd = 1;
         rc = gf_writer_open(&r->w, 1, "(stdout)", s, &r->wo);
-    } else if (ck && !strcmp(path, ck->output)) {
+    } else if (ck && same_file(path, ck->output)) {
         /* continue the same file: cut back to what the checkpoint saw */
         r->out_fd = open(path, O_RDWR);
         if (r->out_fd < 0) gt_die("%s: %s", path, strerror(errno));
@@ -667,22 +742,45 @@ static void fail_report(run *r)
 
 /* ---- main -------------------------------------------------------------- */
 
+/* The options the user gave (command line or --scene) stand: resolve() and
+ * the comparison of the resolved scene with the checkpoint's then refuse any
+ * that would change the run, whatever its spelling (--tn 7.1e-5 repeats
+ * 7.1e-05; --phi 0.15 repeats the n it gave).  The others come from the
+ * checkpoint, except those a given option sets by default, so that a changed
+ * --phi, --gamma or --mu is not hidden behind the recorded n, amplitude or
+ * mu-*.  The substrate and the initial state travel inside the checkpoint: a
+ * different --substrate or --init is refused here. */
 static void apply_checkpoint_scene(gt_opts *o, const gf_scene *s)
 {
-    for (int i = 0; params[i].key; i++) {
+    static const char *const derived[][2] = {{"phi", "n"},          {"gamma", "amplitude"}, {"tn", "dt"},
+                                             {"en", "en-scatterer"}, {"mu", "mu-sphere"},    {"mu", "mu-scatterer"},
+                                             {"mu", "mu-floor"},     {"mu", "mu-ceiling"}};
+    int np = 0;
+    while (params[np].key) np++;
+    int *user = malloc((size_t)np * sizeof *user);
+    if (!user) gt_die("out of memory");
+    for (int i = 0; i < np; i++) user[i] = o->given[i] > 0;
+    for (int i = 0; i < np; i++) {
         const char *key = params[i].key;
         if (is_io_param(key)) continue;
         const char *v = gf_scene_get(s, key);
-        if (o->given[i] == 2) {
-            if (!v || strcmp(v, o->value[i]))
+        if (user[i]) {
+            if ((!strcmp(key, "substrate") || !strcmp(key, "init")) && (!v || strcmp(v, o->value[i])))
                 gt_usage("--%s cannot change when resuming (the checkpoint has %s)", key, v ? v : "none");
             continue;
         }
-        if (!v) continue; /* not recorded (e.g. --mu, only a default for the mu-*): keep the default */
+        int by_default = 0;
+        for (size_t d = 0; d < sizeof derived / sizeof derived[0]; d++)
+            if (!strcmp(derived[d][1], key))
+                for (int j = 0; j < np; j++)
+                    if (user[j] && !strcmp(params[j].key, derived[d][0])) by_default = 1;
+        if (!v || by_default) continue; /* not recorded (--mu), or set by a given option */
         free(o->value[i]);
         o->value[i] = strdup(v);
+        if (!o->value[i]) gt_die("out of memory");
         o->given[i] = 1;
     }
+    free(user);
 }
 
 int main(int argc, char **argv)
@@ -696,6 +794,15 @@ int main(int argc, char **argv)
         read_checkpoint(gt_str(&o, "resume"), &ck);
         ckp = &ck;
         apply_checkpoint_scene(&o, ck.scene);
+        /* checkpoint as often as the run that wrote the checkpoint did */
+        for (int i = 0; params[i].key; i++)
+            if (!strcmp(params[i].key, "checkpoint-every") && !o.given[i] && ck.have_every) {
+                char buf[40];
+                snprintf(buf, sizeof buf, "%.17g", ck.every);
+                free(o.value[i]);
+                o.value[i] = strdup(buf);
+                if (!o.value[i]) gt_die("out of memory");
+            }
         /* the substrate and the state travel inside the checkpoint */
         for (int i = 0; params[i].key; i++)
             if (!strcmp(params[i].key, "substrate") || !strcmp(params[i].key, "init")) {
@@ -713,8 +820,11 @@ int main(int argc, char **argv)
         for (int k = 0; k < 3; k++)
             if (gf_scene_get(ck.scene, keep[k])) put_str(&r, keep[k], gf_scene_get(ck.scene, keep[k]));
         const char *diff = NULL;
-        if (!gf_scene_same(r.scene, ck.scene, &diff))
-            gt_die("%s: parameter '%s' does not match the checkpoint's", gt_str(&o, "resume"), diff ? diff : "?");
+        if (!gf_scene_same(r.scene, ck.scene, &diff)) {
+            const char *was = diff ? gf_scene_get(ck.scene, diff) : NULL, *now = diff ? gf_scene_get(r.scene, diff) : NULL;
+            gt_usage("%s: the options given change '%s' from %s to %s: physics options cannot change when resuming",
+                     gt_str(&o, "resume"), diff ? diff : "?", was ? was : "none", now ? now : "none");
+        }
     }
     r.quiet = gt_flag(&o, "quiet");
     r.checkpoint = gt_str(&o, "checkpoint");
@@ -769,7 +879,8 @@ int main(int argc, char **argv)
             write_frame(&r);
             next_frame = r.frame_k < r.nframes ? frame_step(&r, r.frame_k) : UINT64_MAX;
         }
-        if (r.ckpt_steps && s->step % r.ckpt_steps == 0 && s->step < r.step_end) write_checkpoint(&r);
+        if (r.ckpt_steps && s->step % r.ckpt_steps == 0 && s->step < r.step_end && write_checkpoint(&r) == GF_EPIPE)
+            return GT_EXIT_OK; /* our reader went away (as in write_frame) */
         if (stop_signal) {
             write_checkpoint(&r);
             int rc = gf_writer_close(r.w);
