@@ -164,7 +164,7 @@ static int build_pairs(gs_sim *s)
                         if (j > i && push_pair(s, &np, i, j)) return -1;
                 }
         }
-        qsort(s->pair + s->pair_start[i], np - s->pair_start[i], sizeof *s->pair, cmp_pair);
+        if (np > s->pair_start[i]) qsort(s->pair + s->pair_start[i], np - s->pair_start[i], sizeof *s->pair, cmp_pair);
         if (np > UINT32_MAX) return -1;
     }
     s->pair_start[n] = (uint32_t)np;
@@ -202,7 +202,7 @@ static int build_scat_one(gs_sim *s, uint32_t i)
                 list[cnt++] = (gs_scat_entry){k, X, Y};
             }
         }
-    qsort(list, cnt, sizeof *list, cmp_scat);
+    if (cnt > 1) qsort(list, cnt, sizeof *list, cmp_scat);
     s->scat_count[i] = cnt;
     return 0;
 }
