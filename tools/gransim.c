@@ -91,6 +91,7 @@ typedef struct {
     unsigned fields;
     double transient, time, every, ckpt_every;
     uint64_t step_end, ckpt_steps, frame_k, nframes;
+    uint64_t first_step, every_steps; /* frame k is at step first_step + k every_steps */
     uint64_t seed;
     gt_rng rng;
     int quiet;
@@ -252,7 +253,11 @@ static void resolve(run *r, const gt_opts *o)
     r->nframes = (uint64_t)floor(r->time / r->every * (1 + 1e-12)) + 1;
     double total = (r->transient + r->time) / m->dt;
     if (total > 9e18) gt_usage("the run needs more than 2^63 steps");
-    r->step_end = (uint64_t)llround((r->transient + (double)(r->nframes - 1) * r->every) / m->dt);
+    /* Frames lie a whole number of steps apart, so they are exactly equally
+     * spaced in time (msd needs that); the interval is the nearest one. */
+    r->first_step = (uint64_t)llround(r->transient / m->dt);
+    r->every_steps = (uint64_t)llround(r->every / m->dt);
+    r->step_end = r->first_step + (r->nframes - 1) * r->every_steps;
     r->ckpt_every = gt_num(o, "checkpoint-every", 0, 1e9);
     r->ckpt_steps = r->ckpt_every > 0 ? (uint64_t)fmax(1, llround(r->ckpt_every / m->dt)) : 0;
     if (gf_fields_from_list(gt_str(o, "fields"), &r->fields) || !r->fields)
@@ -674,10 +679,7 @@ static void write_frame(run *r)
     r->frame_k++;
 }
 
-static uint64_t frame_step(const run *r, uint64_t k)
-{
-    return (uint64_t)llround((r->transient + (double)k * r->every) / r->sim.m.dt);
-}
+static uint64_t frame_step(const run *r, uint64_t k) { return r->first_step + k * r->every_steps; }
 
 /* ---- reports ----------------------------------------------------------- */
 
