@@ -24,7 +24,7 @@ else
 O := build
 endif
 
-ALL_CFLAGS := $(DEFS) $(WARN) $(CFLAGS) -Ilib
+ALL_CFLAGS = $(DEFS) $(WARN) $(CFLAGS) -Ilib
 BIN := $(O)/bin
 
 TOOLS := $(basename $(notdir $(wildcard tools/*.c)))
@@ -56,6 +56,10 @@ $(O)/deps.ok:
 $(O)/lib/%.o: lib/%.c $(wildcard lib/*.h) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+# The simulator's inner loops are flat loops over all grains that -O3
+# vectorises (element-wise only: the results are the same bits as at -O2).
+$(GS_OBJ): CFLAGS += -O3
 
 $(O)/libgframe.a: $(GF_OBJ)
 	$(AR) rcs $@ $^

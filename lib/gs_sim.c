@@ -42,6 +42,8 @@ int gs_sim_init(gs_sim *s)
     s->pair_start = xcalloc((size_t)n + 1, sizeof(uint32_t), &bad);
     s->scat_count = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
+    s->nbr_start = xcalloc((size_t)n + 2, sizeof(uint32_t), &bad);
+    s->free_until = xcalloc(n, sizeof(uint64_t), &bad);
     /* Grain cells at least as wide as the list range sigma + skin; with
      * fewer than 3 per side the stencil would see a cell twice: all pairs. */
     double L = s->m.L;
@@ -93,6 +95,9 @@ void gs_sim_free(gs_sim *s)
     free(s->scat);
     free(s->cell_start);
     free(s->cell_next);
+    free(s->nbr_start);
+    free(s->nbr);
+    free(s->free_until);
     free(s->sgrid_start);
     free(s->sgrid_index);
 }
@@ -232,6 +237,28 @@ int gs_sim_build_lists(gs_sim *s)
         s->ref[2 * i] = s->s.pos[3 * i];
         s->ref[2 * i + 1] = s->s.pos[3 * i + 1];
     }
+    /* both directions, for the free-flight certificates */
+    size_t np = s->pair_start[n];
+    if (2 * np > s->nbr_cap) {
+        free(s->nbr);
+        s->nbr_cap = 2 * np + 64;
+        s->nbr = malloc(s->nbr_cap * sizeof *s->nbr);
+        if (!s->nbr) return -1;
+    }
+    memset(s->nbr_start, 0, ((size_t)n + 2) * sizeof(uint32_t));
+    for (uint32_t i = 0; i < n; i++)
+        for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++) {
+            s->nbr_start[i + 2]++;
+            s->nbr_start[s->pair[q].j + 2]++;
+        }
+    for (uint32_t i = 0; i < n; i++) s->nbr_start[i + 2] += s->nbr_start[i + 1];
+    for (uint32_t i = 0; i < n; i++)
+        for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++) {
+            s->nbr[s->nbr_start[i + 1]++] = s->pair[q].j;
+            s->nbr[s->nbr_start[s->pair[q].j + 1]++] = i;
+        }
+    /* new lists: every certificate was made against the old ones */
+    memset(s->free_until, 0, n * sizeof(uint64_t));
     s->rebuilds++;
     return 0;
 }
@@ -292,10 +319,16 @@ static void pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
     note(s, GS_SPHERE, xi, i, j);
 }
 
+/* A pair needs looking at only when neither grain is certified free. */
 static void grain_pairs(gs_sim *s)
 {
-    for (uint32_t i = 0; i < s->s.n; i++)
-        for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++) pair(s, i, &s->pair[q]);
+    uint64_t step = s->s.step;
+    const uint64_t *fu = s->free_until;
+    for (uint32_t i = 0; i < s->s.n; i++) {
+        if (fu[i] >= step) continue;
+        for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++)
+            if (fu[s->pair[q].j] < step) pair(s, i, &s->pair[q]);
+    }
 }
 
 /* Contacts of grain i with the floor, the ceiling and the scatterers. */
@@ -347,7 +380,13 @@ static void forces(gs_sim *s, double t)
     memset(s->torque, 0, 3 * (size_t)n * sizeof(double));
     memset(s->touched, 0, n);
     double zf = gs_floor_z(m, t), vzf = gs_floor_vz(m, t);
-    for (uint32_t i = 0; i < n; i++) walls(s, i, zf, vzf);
+    uint64_t step = s->s.step, searched = 0;
+    for (uint32_t i = 0; i < n; i++)
+        if (s->free_until[i] < step) {
+            walls(s, i, zf, vzf);
+            searched++;
+        }
+    s->c.grain_steps_searched += searched;
     grain_pairs(s);
     uint64_t touched = 0;
     for (uint32_t i = 0; i < n; i++) touched += s->touched[i];
@@ -368,7 +407,7 @@ int gs_sim_prime(gs_sim *s)
         s->s.alpha[k] = s->torque[k] / m->inertia;
     }
     for (uint32_t i = 0; i < n; i++) s->s.acc[3 * i + 2] -= m->gravity;
-    s->c.grain_steps_in_contact = s->c.grain_steps = 0;
+    s->c.grain_steps_in_contact = s->c.grain_steps = s->c.grain_steps_searched = 0;
     memset(s->c.contacts, 0, sizeof s->c.contacts);
     return GS_OK;
 }
@@ -393,17 +432,15 @@ int gs_sim_step(gs_sim *s)
         return s->fail.code;
     }
     forces(s, (double)s->s.step * dt);
-    /* correct */
-    double im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity, check = 0;
-    for (uint32_t i = 0; i < n; i++) {
-        double *ai = &a[3 * i], *vi = &v[3 * i];
-        const double *fi = &s->force[3 * i];
-        double ax = fi[0] * im, ay = fi[1] * im, az = fi[2] * im - g;
-        vi[0] += (ai[0] + ax) * hdt;
-        vi[1] += (ai[1] + ay) * hdt;
-        vi[2] += (ai[2] + az) * hdt;
-        ai[0] = ax, ai[1] = ay, ai[2] = az;
-        check += ax + ay + az; /* a NaN or infinity anywhere survives the sum */
+    /* correct: flat loops over all 3 n components, which the compiler
+     * vectorises; the new accelerations are built in place of the forces */
+    double im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
+    double *restrict an = s->force;
+    for (size_t k = 0; k < 3 * (size_t)n; k++) an[k] *= im;
+    for (uint32_t i = 0; i < n; i++) an[3 * (size_t)i + 2] -= g;
+    for (size_t k = 0; k < 3 * (size_t)n; k++) {
+        v[k] += (a[k] + an[k]) * hdt;
+        a[k] = an[k];
     }
     if (m->any_friction)
         for (size_t k = 0; k < 3 * (size_t)n; k++) {
@@ -411,12 +448,15 @@ int gs_sim_step(gs_sim *s)
             w[k] += (al[k] + aln) * hdt;
             al[k] = aln;
         }
-    if (!isfinite(check) && !s->fail.code)
+    /* only a contact can make a force non-finite: check the touched grains */
+    if (!s->fail.code)
         for (uint32_t i = 0; i < n; i++)
-            if (!isfinite(a[3 * i]) || !isfinite(a[3 * i + 1]) || !isfinite(a[3 * i + 2])) {
+            if (s->touched[i] && (!isfinite(a[3 * i]) || !isfinite(a[3 * i + 1]) || !isfinite(a[3 * i + 2]) ||
+                                  !isfinite(w[3 * i]) || !isfinite(w[3 * i + 1]) || !isfinite(w[3 * i + 2]))) {
                 s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
                 break;
             }
+    if (s->skip) gs_freeflight_update(s);
     s->c.steps++;
     return s->fail.code;
 }

@@ -24,6 +24,7 @@ typedef struct {
     double max_overlap[GS_NTYPES];      /* largest xi seen, cm */
     uint64_t grain_steps_in_contact;    /* grain-steps with any contact */
     uint64_t grain_steps;
+    uint64_t grain_steps_searched;      /* grain-steps whose contacts were searched */
 } gs_counters;
 
 /* What stopped a step. */
@@ -73,6 +74,14 @@ typedef struct {
     gs_scat_entry *scat;          /* n * scat_cap */
     uint32_t scat_cap;
     uint64_t rebuilds;
+    uint32_t *nbr_start, *nbr;    /* both directions of the pair list (n + 1, CSR) */
+    size_t nbr_cap;
+    /* free-flight skipping (gs_freeflight.c): grain i provably touches
+     * nothing up to and including step free_until[i], so its contact search
+     * is skipped; its motion is still integrated every step, so results are
+     * bit-identical to searching everything */
+    int skip;
+    uint64_t *free_until;
     /* cell grid for building grain lists */
     int nc;                       /* cells per side, 0 = all pairs */
     double cell;
@@ -97,6 +106,9 @@ int gs_sim_prime(gs_sim *s);
 int gs_sim_build_lists(gs_sim *s);
 /* One step.  GS_OK, or a failure described in s->fail. */
 int gs_sim_step(gs_sim *s);
+/* After a step: refresh the free-flight certificates (gs_freeflight.c). */
+void gs_freeflight_update(gs_sim *s);
+
 /* Total mechanical energy (kinetic, rotational, gravitational, and the elastic
  * energy in current overlaps), for tests and diagnostics. */
 double gs_sim_energy(gs_sim *s);

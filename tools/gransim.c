@@ -72,6 +72,7 @@ static const gt_param params[] = {
     {"checkpoint-every", GT_NUM, "0", "s", "simulated time between checkpoints (0: only on SIGINT/SIGTERM)", 0},
     {"resume", GT_STR, NULL, "", "continue the run saved in this checkpoint", 0},
     {"quiet", GT_FLAG, NULL, "", "no start-up report, progress line or summary", 'q'},
+    {"integrator", GT_STR, "skip", "", "skip: no contact search for grains provably in free flight (same results); plain: search every grain every step", 0},
     {NULL}};
 #define FIRST_IO_PARAM "output"
 
@@ -719,7 +720,9 @@ static void report_end(const run *r, double elapsed)
     for (int k = 0; k < GS_NTYPES; k++)
         gt_warn("%-16s %.4f contacts per step, largest overlap %.3g sigma", type_name[k], (double)c->contacts[k] / (double)steps,
                 c->max_overlap[k] / m->sigma);
-    gt_warn("grain-steps with a contact: %.4f %%", 100.0 * (double)c->grain_steps_in_contact / (double)(c->grain_steps ? c->grain_steps : 1));
+    double gs = (double)(c->grain_steps ? c->grain_steps : 1);
+    gt_warn("grain-steps with a contact: %.4f %%; searched for contacts: %.3f %%",
+            100.0 * (double)c->grain_steps_in_contact / gs, 100.0 * (double)c->grain_steps_searched / gs);
 }
 
 static void fail_report(run *r)
@@ -829,6 +832,9 @@ int main(int argc, char **argv)
         }
     }
     r.quiet = gt_flag(&o, "quiet");
+    const char *integ = gt_str(&o, "integrator");
+    if (strcmp(integ, "skip") && strcmp(integ, "plain")) gt_usage("--integrator: 'skip' or 'plain', not '%s'", integ);
+    r.sim.skip = !strcmp(integ, "skip");
     r.checkpoint = gt_str(&o, "checkpoint");
     r.output = gt_str(&o, "output");
     if (ckp && !gt_given(&o, "output")) r.output = ck.output;

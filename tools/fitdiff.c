@@ -1,0 +1,456 @@
+/* fitdiff -- the diffusion coefficient from msd's tables: MSD = 4 D t.
+ *
+ * Reads msd(1) output (lag, MSD, its standard error, ...; '#' lines are
+ * header) and fits MSD = 4 D t, or with --intercept MSD = 4 D t + c, over
+ * the lags in [--from, --to] by weighted least squares (GSL's gsl_fit_wmul,
+ * gsl_fit_wlinear; weights 1/stderr^2), and the log-log slope of MSD against
+ * t over the same window (1 for Einstein diffusion; a warning when it is
+ * far from 1).  Einstein's relation in 2D, as the paper uses it.
+ *
+ * The standard error of D, by what the input allows:
+ *  - several files: independent realisations.  Their MSDs are averaged lag
+ *    by lag (errors per lag from their spread) and the average is fitted;
+ *    each file is also fitted with the same weights, and the spread of those
+ *    D values gives the error (sd / sqrt(R)).  The fit is linear in the
+ *    data, so the average's D is the mean of the files' D;
+ *  - --per-grain FILE (msd --per-grain): each grain's MSD is fitted with the
+ *    same weights, and the spread between grains gives the error;
+ *  - otherwise the formal least-squares error, which treats the lags as
+ *    independent.  They are not (neighbouring lags share origins), so it is
+ *    an underestimate, often by a large factor: a note says so.
+ *
+ * Known limits: the table is parsed strictly (every number whole, rows of
+ * one width, lags positive and increasing); the reduced chi-square also
+ * treats the lags as independent, so for msd output it is far below 1 even
+ * for a perfect model.
+ */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_fit.h>
+
+#include "gframe.h"
+#include "gtool.h"
+
+static const gt_param params[] = {
+    {"output", GT_STR, "-", "", "output text file", 'o'},
+    {"from", GT_NUM, NULL, "s", "smallest lag of the fit window (default: the first row)", 0},
+    {"to", GT_NUM, NULL, "s", "largest lag of the fit window (default: the last row)", 0},
+    {"intercept", GT_FLAG, NULL, "", "fit MSD = 4 D t + c instead of MSD = 4 D t", 0},
+    {"per-grain", GT_STR, NULL, "", "msd --per-grain table: the error of D from the spread between grains", 0},
+    {"slope-tolerance", GT_NUM, "0.1", "", "warn when the log-log slope is farther than this from 1", 0},
+    {NULL}};
+
+static const gt_tool tool = {
+    "fitdiff", "[OPTION...] [FILE...]",
+    "Fit MSD = 4 D t (or 4 D t + c) to msd tables by weighted least squares over a lag window, with the log-log "
+    "slope. Several files are independent realisations: averaged, with errors from their spread. No file or '-' "
+    "means standard input.",
+    params, 0};
+
+#define MIN_POINTS 3
+#define LAG_REL 1e-9 /* lags of two tables are the same within this */
+
+/* ---- text output (as gframe.c's; belongs in lib/gt) ---------------------- */
+
+static FILE *open_text_output(const char *path, gt_output *out)
+{
+    gt_output_open(out, path, 0);
+    FILE *f = out->path ? fdopen(out->fd, "w") : stdout;
+    if (!f) gt_die("%s: %s", path, strerror(errno));
+    return f;
+}
+
+static void close_text_output(FILE *f, gt_output *out)
+{
+    if (!out->path) {
+        gt_close_stdout();
+        return;
+    }
+    if (fflush(f) || ferror(f)) {
+        int e = errno;
+        gt_output_abort(out);
+        gt_die("%s: %s", out->path, strerror(e));
+    }
+    int fd = dup(out->fd);
+    fclose(f);
+    out->fd = fd;
+    gt_output_commit(out);
+}
+
+/* ---- reading tables --------------------------------------------------------- */
+
+typedef struct {
+    const char *name;  /* for messages */
+    size_t rows, cols;
+    double *v;         /* rows x cols */
+    long *line;        /* line number of each row */
+    gf_scene *scene;   /* "# scene:" and "# history:" lines, and the producer's command */
+    char *producer;    /* "msd (granular 0.1.0)" */
+    char *command;     /* the command line that made the table */
+} table;
+
+static double cell(const table *t, size_t r, size_t c) { return t->v[r * t->cols + c]; }
+
+/* A whole token as a number (nan and inf allowed here; callers check). */
+static int parse_number(const char *s, double *v)
+{
+    char *end;
+    errno = 0;
+    double d = strtod(s, &end);
+    if (end == s || *end) return -1;
+    if (errno == ERANGE && isfinite(d) && d != 0) return -1; /* overflow; underflow to 0 or subnormal is fine */
+    *v = d;
+    return 0;
+}
+
+static void header_line(table *t, const char *line)
+{
+    /* provenance travels: keep the trajectory's scene and history, and the
+     * command that made this table as one more history line */
+    if (!strncmp(line, "# scene: ", 9)) {
+        const char *kv = line + 9, *eq = strstr(kv, " = ");
+        if (!eq || eq == kv) return;
+        char key[256];
+        size_t len = (size_t)(eq - kv);
+        if (len >= sizeof key) return;
+        memcpy(key, kv, len);
+        key[len] = 0;
+        if (!gf_scene_get(t->scene, key)) gf_scene_set(t->scene, key, eq + 3);
+    } else if (!strncmp(line, "# command: ", 11)) {
+        free(t->command);
+        t->command = strdup(line + 11);
+        if (!t->command) gt_die("out of memory");
+    } else if (t->producer == NULL && !strncmp(line, "# ", 2) && strstr(line, " (granular ")) {
+        /* "# msd (granular 0.1.0)": the program and version of the table */
+        t->producer = strdup(line + 2);
+        if (!t->producer) gt_die("out of memory");
+    } else if (!strncmp(line, "# history: ", 11)) {
+        size_t len = strlen(line);
+        char *h = malloc(len + 16);
+        if (!h) gt_die("out of memory");
+        snprintf(h, len + 16, "history: %s", line + 11);
+        gf_scene_from_text(t->scene, h, strlen(h), NULL);
+        free(h);
+    }
+}
+
+static void read_table(table *t, const char *path)
+{
+    memset(t, 0, sizeof *t);
+    int is_stdin = !strcmp(path, "-");
+    t->name = is_stdin ? "(stdin)" : path;
+    if (is_stdin && isatty(0)) gt_usage("no input: give an msd table or pipe one into standard input");
+    FILE *f = is_stdin ? stdin : fopen(path, "r");
+    if (!f) gt_die("%s: %s", path, strerror(errno));
+    t->scene = gf_scene_new();
+    if (!t->scene) gt_die("out of memory");
+    char *line = NULL;
+    size_t cap = 0, vcap = 0;
+    ssize_t len;
+    long lineno = 0;
+    while ((len = getline(&line, &cap, f)) >= 0) {
+        lineno++;
+        line[strcspn(line, "\r\n")] = 0;
+        if (line[0] == '#') {
+            header_line(t, line);
+            continue;
+        }
+        if (line[strspn(line, " \t")] == 0) continue;
+        size_t c = 0, base = t->rows * t->cols;
+        for (char *save = NULL, *tok = strtok_r(line, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+            double v;
+            if (parse_number(tok, &v)) gt_die("%s:%ld: '%s' is not a number", t->name, lineno, tok);
+            if (t->rows > 0 && c >= t->cols)
+                gt_die("%s:%ld: more than the %zu columns of line %ld", t->name, lineno, t->cols, t->line[0]);
+            if (base + c + 1 > vcap) {
+                vcap = vcap ? 2 * vcap : 256;
+                t->v = realloc(t->v, vcap * sizeof *t->v);
+                if (!t->v) gt_die("out of memory");
+            }
+            t->v[base + c++] = v;
+        }
+        if (t->rows == 0) t->cols = c;
+        else if (c != t->cols)
+            gt_die("%s:%ld: %zu columns where line %ld has %zu", t->name, lineno, c, t->line[0], t->cols);
+        t->line = realloc(t->line, (t->rows + 1) * sizeof *t->line);
+        if (!t->line) gt_die("out of memory");
+        t->line[t->rows++] = lineno;
+    }
+    if (ferror(f)) gt_die("%s: %s", t->name, strerror(errno));
+    free(line);
+    if (t->command) {
+        /* the table's own making, after the trajectory's history */
+        size_t hl = strlen(t->command) + (t->producer ? strlen(t->producer) : 0) + 32;
+        char *h = malloc(hl);
+        if (!h) gt_die("out of memory");
+        snprintf(h, hl, "history: %s: %s", t->producer ? t->producer : "table", t->command);
+        gf_scene_from_text(t->scene, h, strlen(h), NULL);
+        free(h);
+    }
+    if (!is_stdin) fclose(f);
+    if (t->rows == 0) gt_die("%s: no data rows (expected msd output: lag, MSD, stderr, samples)", t->name);
+    for (size_t r = 0; r < t->rows; r++) {
+        double lag = cell(t, r, 0);
+        if (!isfinite(lag) || !(lag > 0)) gt_die("%s:%ld: lag %g: lags must be positive numbers", t->name, t->line[r], lag);
+        if (r > 0 && !(lag > cell(t, r - 1, 0)))
+            gt_die("%s:%ld: lag %.17g after %.17g: lags must increase", t->name, t->line[r], lag, cell(t, r - 1, 0));
+    }
+}
+
+static void table_free(table *t)
+{
+    free(t->v);
+    free(t->line);
+    free(t->producer);
+    free(t->command);
+    gf_scene_free(t->scene);
+}
+
+/* ---- fitting ---------------------------------------------------------------- */
+
+typedef struct {
+    double D, D_err, c, c_err, chi2, chi2_red;
+} fit;
+
+/* MSD = 4 D t (+ c) to y at x with weights w (NULL: unweighted). */
+static fit fit_line(const double *x, const double *y, const double *w, size_t n, int intercept)
+{
+    fit f = {0};
+    double c0 = 0, c1, cov00 = 0, cov01, cov11, chi2;
+    int rc;
+    if (intercept)
+        rc = w ? gsl_fit_wlinear(x, 1, w, 1, y, 1, n, &c0, &c1, &cov00, &cov01, &cov11, &chi2)
+               : gsl_fit_linear(x, 1, y, 1, n, &c0, &c1, &cov00, &cov01, &cov11, &chi2);
+    else
+        rc = w ? gsl_fit_wmul(x, 1, w, 1, y, 1, n, &c1, &cov11, &chi2) : gsl_fit_mul(x, 1, y, 1, n, &c1, &cov11, &chi2);
+    if (rc) gt_die("the least-squares fit failed: %s", gsl_strerror(rc));
+    f.D = c1 / 4;
+    f.D_err = sqrt(cov11) / 4;
+    f.c = c0;
+    f.c_err = intercept ? sqrt(cov00) : 0;
+    f.chi2 = chi2;
+    f.chi2_red = w ? chi2 / (double)(n - (intercept ? 2 : 1)) : NAN;
+    return f;
+}
+
+/* sd / sqrt(k) of k values */
+static double spread_error(const double *v, size_t k)
+{
+    double mean = 0, m2 = 0;
+    for (size_t i = 0; i < k; i++) {
+        double d = v[i] - mean;
+        mean += d / (double)(i + 1);
+        m2 += d * (v[i] - mean);
+    }
+    return k > 1 ? sqrt(m2 / (double)(k - 1) / (double)k) : NAN;
+}
+
+int main(int argc, char **argv)
+{
+    signal(SIGPIPE, SIG_IGN);
+    gsl_set_error_handler_off();
+    gt_opts o;
+    gt_parse(&o, &tool, argc, argv);
+    int have_from = gt_str(&o, "from") != NULL, have_to = gt_str(&o, "to") != NULL;
+    double from = have_from ? gt_num(&o, "from", -INFINITY, INFINITY) : -INFINITY;
+    double to = have_to ? gt_num(&o, "to", -INFINITY, INFINITY) : INFINITY;
+    if (from > to) gt_usage("--from %g is after --to %g", from, to);
+    int intercept = gt_flag(&o, "intercept");
+    double slope_tol = gt_num(&o, "slope-tolerance", 0, INFINITY);
+    const char *pgpath = gt_str(&o, "per-grain");
+    int R = o.nargs ? o.nargs : 1;
+    if (pgpath && R > 1) gt_usage("--per-grain goes with one msd table, not %d", R);
+
+    table *tb = calloc((size_t)R, sizeof *tb);
+    if (!tb) gt_die("out of memory");
+    for (int k = 0; k < R; k++) {
+        read_table(&tb[k], o.nargs ? o.args[k] : "-");
+        if (tb[k].cols < 2) gt_die("%s:%ld: one column: expected lag and MSD at least", tb[k].name, tb[k].line[0]);
+    }
+    /* the window, in rows of the first table */
+    size_t r0 = 0, r1;
+    double slack_lo = fabs(from) * 1e-9, slack_hi = fabs(to) * 1e-9;
+    while (r0 < tb[0].rows && cell(&tb[0], r0, 0) < from - slack_lo) r0++;
+    r1 = r0;
+    while (r1 < tb[0].rows && cell(&tb[0], r1, 0) <= to + slack_hi) r1++;
+    size_t n = r1 - r0;
+    if (n < MIN_POINTS)
+        gt_die("the window [%g, %g] s holds %zu point%s of %s: a fit needs at least %d", have_from ? from : cell(&tb[0], 0, 0),
+               have_to ? to : cell(&tb[0], tb[0].rows - 1, 0), n, n == 1 ? "" : "s", tb[0].name, MIN_POINTS);
+    /* the realisations must have the same lags over the window: start[k]
+     * is the window's first row in table k */
+    size_t *start = calloc((size_t)R, sizeof *start);
+    if (!start) gt_die("out of memory");
+    start[0] = r0;
+    for (int k = 1; k < R; k++) {
+        double first = cell(&tb[0], r0, 0);
+        size_t s = 0;
+        while (s < tb[k].rows && cell(&tb[k], s, 0) < first * (1 - LAG_REL)) s++;
+        if (s + n > tb[k].rows)
+            gt_die("%s: fewer rows than %s in the window [%.17g, %.17g] s: realisations must share their lags",
+                   tb[k].name, tb[0].name, first, cell(&tb[0], r1 - 1, 0));
+        for (size_t i = 0; i < n; i++) {
+            double a = cell(&tb[0], r0 + i, 0), b = cell(&tb[k], s + i, 0);
+            if (fabs(a - b) > LAG_REL * a)
+                gt_die("%s:%ld: lag %.17g where %s:%ld has %.17g: realisations must share their lags", tb[k].name,
+                       tb[k].line[s + i], b, tb[0].name, tb[0].line[r0 + i], a);
+        }
+        start[k] = s;
+    }
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y), *w = malloc(n * sizeof *w),
+           *yk = malloc(n * sizeof *yk), *Dk = malloc((size_t)R * sizeof *Dk), *ck = malloc((size_t)R * sizeof *ck);
+    if (!x || !y || !w || !yk || !Dk || !ck) gt_die("out of memory");
+    /* data: the average over realisations.  Weights from the tables' own
+     * stderr columns (the error of the average: sqrt(sum err_k^2) / R), or,
+     * when a table has none, from the spread of the realisations (R > 1) */
+    int have_err = 1;
+    for (int k = 0; k < R; k++) have_err &= tb[k].cols >= 3;
+    int weighted = 1;
+    for (size_t i = 0; i < n; i++) {
+        x[i] = cell(&tb[0], r0 + i, 0);
+        double mean = 0, m2 = 0, e2 = 0;
+        for (int k = 0; k < R; k++) {
+            size_t row = start[k] + i;
+            double v = cell(&tb[k], row, 1);
+            if (!isfinite(v)) gt_die("%s:%ld: MSD %g is not a finite number", tb[k].name, tb[k].line[row], v);
+            double d = v - mean;
+            mean += d / (k + 1);
+            m2 += d * (v - mean);
+            if (have_err) {
+                double e = cell(&tb[k], row, 2);
+                if (e < 0 || isinf(e))
+                    gt_die("%s:%ld: stderr %g: must be a finite number >= 0 (or nan)", tb[k].name, tb[k].line[row], e);
+                e2 += e * e;
+            }
+        }
+        y[i] = mean;
+        double err = have_err ? sqrt(e2) / R : R > 1 ? sqrt(m2 / (R - 1) / R) : NAN;
+        if (!(err > 0)) weighted = 0; /* zero, nan or missing */
+        w[i] = err > 0 ? 1 / (err * err) : 0;
+    }
+    const char *why_unweighted = !have_err && R == 1 ? "the table has no stderr column"
+                                 : have_err ? "some stderr in the window is zero or nan"
+                                            : "the realisations agree exactly at some lag";
+    if (!weighted)
+        gt_warn("no usable standard errors in the window (%s): unweighted fit, no chi-square", why_unweighted);
+    const double *wp = weighted ? w : NULL;
+    fit F = fit_line(x, y, wp, n, intercept);
+
+    /* the error of D */
+    const char *err_from;
+    double D_err = F.D_err, c_err = F.c_err;
+    char errbuf[160];
+    size_t K = 0;
+    if (R > 1) {
+        for (int k = 0; k < R; k++) {
+            for (size_t i = 0; i < n; i++) yk[i] = cell(&tb[k], start[k] + i, 1);
+            fit g = fit_line(x, yk, wp, n, intercept);
+            Dk[k] = g.D;
+            ck[k] = g.c;
+        }
+        D_err = spread_error(Dk, (size_t)R);
+        c_err = intercept ? spread_error(ck, (size_t)R) : 0;
+        snprintf(errbuf, sizeof errbuf, "spread of the fits of the %d realisations (sd / sqrt(%d))", R, R);
+        err_from = errbuf;
+    } else if (pgpath) {
+        table pg;
+        read_table(&pg, pgpath);
+        if (pg.cols < 3) gt_die("%s: %zu columns: expected lag and at least two grains (msd --per-grain)", pg.name, pg.cols);
+        size_t s = 0;
+        while (s < pg.rows && fabs(cell(&pg, s, 0) - x[0]) > LAG_REL * x[0]) s++;
+        if (s + n > pg.rows) gt_die("%s: the lags of the window (from %.17g s) are not all in it", pg.name, x[0]);
+        for (size_t i = 0; i < n; i++)
+            if (fabs(cell(&pg, s + i, 0) - x[i]) > LAG_REL * x[i])
+                gt_die("%s:%ld: lag %.17g where %s:%ld has %.17g: not the per-grain table of this msd output", pg.name,
+                       pg.line[s + i], cell(&pg, s + i, 0), tb[0].name, tb[0].line[r0 + i], x[i]);
+        K = pg.cols - 1;
+        double *DK = malloc(K * sizeof *DK), *cK = malloc(K * sizeof *cK);
+        if (!DK || !cK) gt_die("out of memory");
+        for (size_t j = 0; j < K; j++) {
+            for (size_t i = 0; i < n; i++) {
+                yk[i] = cell(&pg, s + i, 1 + j);
+                if (!isfinite(yk[i])) gt_die("%s:%ld: MSD %g is not a finite number", pg.name, pg.line[s + i], yk[i]);
+            }
+            fit g = fit_line(x, yk, wp, n, intercept);
+            DK[j] = g.D;
+            cK[j] = g.c;
+        }
+        D_err = spread_error(DK, K);
+        c_err = intercept ? spread_error(cK, K) : 0;
+        snprintf(errbuf, sizeof errbuf, "spread of the fits of the %zu grains of %s (sd / sqrt(%zu))", K, pg.name, K);
+        err_from = errbuf;
+        free(DK);
+        free(cK);
+        table_free(&pg);
+    } else {
+        err_from = weighted ? "formal weighted least squares (treats lags as independent: an underestimate)"
+                            : "formal least squares from the scatter about the line (lags treated as independent)";
+        gt_warn("note: one realisation without --per-grain: D-stderr is the formal least-squares error, which "
+                "ignores the correlation between lags and underestimates the uncertainty (give several "
+                "realisations, or msd --per-grain FILE and --per-grain FILE here)");
+    }
+
+    /* the log-log slope over the window, unweighted */
+    double slope = NAN;
+    int positive = 1;
+    for (size_t i = 0; i < n; i++) positive &= y[i] > 0;
+    if (positive) {
+        double *lx = malloc(n * sizeof *lx), *ly = malloc(n * sizeof *ly);
+        if (!lx || !ly) gt_die("out of memory");
+        for (size_t i = 0; i < n; i++) lx[i] = log(x[i]), ly[i] = log(y[i]);
+        double c0, c1, c00, c01, c11, ss;
+        if (gsl_fit_linear(lx, 1, ly, 1, n, &c0, &c1, &c00, &c01, &c11, &ss) == 0) slope = c1;
+        free(lx);
+        free(ly);
+    } else {
+        gt_warn("warning: an MSD in the window is not positive: no log-log slope");
+    }
+    if (isfinite(slope) && fabs(slope - 1) > slope_tol)
+        gt_warn("warning: the log-log slope over the window is %.3g, far from 1: MSD = 4 D t does not describe "
+                "these lags (not yet diffusive, or too few origins); choose another --from/--to",
+                slope);
+
+    gt_output out;
+    FILE *fp = open_text_output(gt_str(&o, "output"), &out);
+    gt_group *groups = calloc((size_t)R, sizeof *groups);
+    char **names = calloc((size_t)R, sizeof *names);
+    if (!groups || !names) gt_die("out of memory");
+    for (int k = 0; k < R; k++) {
+        names[k] = (char *)tb[k].name;
+        groups[k].paths = &names[k];
+        groups[k].n = 1;
+    }
+    gt_table_header(fp, argc, argv, groups, R, tb[0].scene,
+                    "D[cm^2/s] D_stderr[cm^2/s] intercept[cm^2] intercept_stderr[cm^2] chi2_reduced slope from[s] to[s] "
+                    "points");
+    fprintf(fp, "# model: %s\n", intercept ? "MSD = 4 D t + c" : "MSD = 4 D t");
+    fprintf(fp, "# D: %.17g\n", F.D);
+    fprintf(fp, "# D-stderr: %.17g\n", D_err);
+    fprintf(fp, "# D-stderr-from: %s\n", err_from);
+    fprintf(fp, "# D-formal-stderr: %.17g\n", F.D_err);
+    fprintf(fp, "# intercept: %.17g%s\n", F.c, intercept ? "" : " (not fitted)");
+    fprintf(fp, "# intercept-stderr: %.17g\n", c_err);
+    fprintf(fp, "# chi2-reduced: %.17g\n", F.chi2_red);
+    fprintf(fp, "# slope: %.17g\n", slope);
+    fprintf(fp, "# window: %.17g %.17g\n", x[0], x[n - 1]);
+    fprintf(fp, "# points: %zu\n", n);
+    fprintf(fp, "# weights: %s\n", !weighted ? "none (unweighted)"
+                                   : have_err ? (R > 1 ? "1/stderr^2, stderr = sqrt(sum of the tables' stderr^2) / R"
+                                                       : "1/stderr^2 from the stderr column")
+                                              : "1/stderr^2, stderr from the spread of the realisations");
+    fprintf(fp, "# realisations: %d\n", R);
+    fprintf(fp, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %zu\n", F.D, D_err, F.c, c_err, F.chi2_red, slope,
+            x[0], x[n - 1], n);
+    close_text_output(fp, &out);
+    for (int k = 0; k < R; k++) table_free(&tb[k]);
+    free(tb), free(groups), free(names), free(start);
+    free(x), free(y), free(w), free(yk), free(Dk), free(ck);
+    gt_opts_free(&o);
+    return 0;
+}
