@@ -90,8 +90,11 @@ check: all $(TESTS)
 	@command -v prove >/dev/null || { echo "make: prove (Debian package perl) is needed to run the tests" >&2; exit 1; }
 	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f $(TESTS) tests/*.sh
 
+# Slower checks: cross-checks against MDAnalysis (Debian python3-mdanalysis)
+# and the quick preset of the figure pipeline.
 check-long: check
 	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f tests/long/*.sh
+	$(MAKE) -C pipelines PRESET=quick BIN=$(abspath $(BIN)) -j2
 
 checkman: all
 	@sh mk/checkman.sh $(BIN) $(TOOLS)

@@ -1,0 +1,16 @@
+# PRESET=smoke: the whole pipeline in seconds, for make check: a 4 cm box,
+# 2 realisations of 0.3 s.  The numbers mean nothing; the plumbing is tested.
+L := 4
+N_SCATTERERS := 256
+PHIS := 0.07 0.10 0.14 0.17 0.21
+NS := 10 15 20 25 30
+AMPLITUDES := 0.024 0.05
+GAMMAS := 3.5 7.2
+ENS := 0.36 0.66 1.0
+REALISATIONS := 1 2
+TRANSIENT := 0.05
+TIME := 0.3
+EVERY := 0.01
+MSD_MAX_LAG := 0.1
+FIT_FROM := 0.03
+FIT_TO := 0.1
