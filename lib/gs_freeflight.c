@@ -80,23 +80,24 @@ void gs_freeflight_update(gs_sim *s)
 {
     uint32_t n = s->s.n;
     uint64_t step = s->s.step;
-    uint64_t *fu = s->free_until;
+    uint64_t *ns = s->next_search;
     double dt = s->m.dt, zf = gs_floor_z(&s->m, (double)step * dt);
     /* Touched grains change course: they and their neighbours (whose
      * certificates assumed their free flight) are searched next step. */
     for (uint32_t i = 0; i < n; i++) {
         if (!s->touched[i]) continue;
-        fu[i] = step;
+        ns[i] = 0;
         for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++)
-            if (fu[s->nbr[q]] > step) fu[s->nbr[q]] = step;
+            if (ns[s->nbr[q]] > step + 1) ns[s->nbr[q]] = step + 1;
     }
-    /* Grains searched this step and found free get a new certificate. */
+    /* Grains searched this step and found free get a new certificate: the
+     * steps step+1 .. step+k are contact-free, with one step of margin. */
     for (uint32_t i = 0; i < n; i++) {
-        if (fu[i] >= step || s->touched[i]) continue;
+        if (ns[i] > step || s->touched[i]) continue;
         double t = grain_free_time(s, i, zf);
-        double k = floor(t / dt) - 1; /* one step of margin */
+        double k = floor(t / dt) - 1;
         if (k < 1) continue;
         if (k > 1e9) k = 1e9;
-        fu[i] = step + (uint64_t)k;
+        ns[i] = step + (uint64_t)k + 1;
     }
 }

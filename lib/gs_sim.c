@@ -43,7 +43,7 @@ int gs_sim_init(gs_sim *s)
     s->scat_count = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
     s->nbr_start = xcalloc((size_t)n + 2, sizeof(uint32_t), &bad);
-    s->free_until = xcalloc(n, sizeof(uint64_t), &bad);
+    s->next_search = xcalloc(n, sizeof(uint64_t), &bad);
     /* Grain cells at least as wide as the list range sigma + skin; with
      * fewer than 3 per side the stencil would see a cell twice: all pairs. */
     double L = s->m.L;
@@ -97,7 +97,7 @@ void gs_sim_free(gs_sim *s)
     free(s->cell_next);
     free(s->nbr_start);
     free(s->nbr);
-    free(s->free_until);
+    free(s->next_search);
     free(s->sgrid_start);
     free(s->sgrid_index);
 }
@@ -258,7 +258,7 @@ int gs_sim_build_lists(gs_sim *s)
             s->nbr[s->nbr_start[s->pair[q].j + 1]++] = i;
         }
     /* new lists: every certificate was made against the old ones */
-    memset(s->free_until, 0, n * sizeof(uint64_t));
+    memset(s->next_search, 0, n * sizeof(uint64_t));
     s->rebuilds++;
     return 0;
 }
@@ -323,11 +323,11 @@ static void pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
 static void grain_pairs(gs_sim *s)
 {
     uint64_t step = s->s.step;
-    const uint64_t *fu = s->free_until;
+    const uint64_t *ns = s->next_search;
     for (uint32_t i = 0; i < s->s.n; i++) {
-        if (fu[i] >= step) continue;
+        if (ns[i] > step) continue;
         for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++)
-            if (fu[s->pair[q].j] < step) pair(s, i, &s->pair[q]);
+            if (ns[s->pair[q].j] <= step) pair(s, i, &s->pair[q]);
     }
 }
 
@@ -382,7 +382,7 @@ static void forces(gs_sim *s, double t)
     double zf = gs_floor_z(m, t), vzf = gs_floor_vz(m, t);
     uint64_t step = s->s.step, searched = 0;
     for (uint32_t i = 0; i < n; i++)
-        if (s->free_until[i] < step) {
+        if (s->next_search[i] <= step) {
             walls(s, i, zf, vzf);
             searched++;
         }
@@ -412,42 +412,63 @@ int gs_sim_prime(gs_sim *s)
     return GS_OK;
 }
 
-int gs_sim_step(gs_sim *s)
+/* Move and predict (MODEL.md "Integration"), flat over all 3 n values.  The
+ * restrict pointers live only inside these loops: the force code reads the
+ * same arrays through the struct. */
+static void move_predict(gs_sim *s)
 {
-    const gs_model *m = &s->m;
-    uint32_t n = s->s.n;
-    double dt = m->dt, hdt2 = 0.5 * dt * dt, hdt = 0.5 * dt;
-    double *restrict x = s->s.pos, *restrict v = s->s.vel, *restrict w = s->s.omega, *restrict a = s->s.acc,
-                   *restrict al = s->s.alpha, *restrict vs = s->vstar, *restrict ws = s->wstar;
-    /* move and predict */
-    for (size_t k = 0; k < 3 * (size_t)n; k++) {
+    size_t m3 = 3 * (size_t)s->s.n;
+    double dt = s->m.dt, hdt2 = 0.5 * dt * dt;
+    double *restrict x = s->s.pos, *restrict vs = s->vstar;
+    const double *restrict v = s->s.vel, *restrict a = s->s.acc;
+    for (size_t k = 0; k < m3; k++) {
         x[k] += v[k] * dt + a[k] * hdt2;
         vs[k] = v[k] + a[k] * dt;
     }
-    if (m->any_friction)
-        for (size_t k = 0; k < 3 * (size_t)n; k++) ws[k] = w[k] + al[k] * dt;
+    if (s->m.any_friction) {
+        double *restrict ws = s->wstar;
+        const double *restrict w = s->s.omega, *restrict al = s->s.alpha;
+        for (size_t k = 0; k < m3; k++) ws[k] = w[k] + al[k] * dt;
+    }
+}
+
+/* Correct: the new accelerations are built in place of the forces. */
+static void correct(gs_sim *s)
+{
+    const gs_model *m = &s->m;
+    uint32_t n = s->s.n;
+    size_t m3 = 3 * (size_t)n;
+    double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
+    double *restrict an = s->force, *restrict v = s->s.vel, *restrict a = s->s.acc;
+    for (size_t k = 0; k < m3; k++) an[k] *= im;
+    for (uint32_t i = 0; i < n; i++) an[3 * (size_t)i + 2] -= g;
+    for (size_t k = 0; k < m3; k++) {
+        v[k] += (a[k] + an[k]) * hdt;
+        a[k] = an[k];
+    }
+    if (m->any_friction) {
+        double *restrict w = s->s.omega, *restrict al = s->s.alpha;
+        const double *restrict tq = s->torque;
+        for (size_t k = 0; k < m3; k++) {
+            double aln = tq[k] * iI;
+            w[k] += (al[k] + aln) * hdt;
+            al[k] = aln;
+        }
+    }
+}
+
+int gs_sim_step(gs_sim *s)
+{
+    uint32_t n = s->s.n;
+    move_predict(s);
     s->s.step++;
     if (lists_stale(s) && gs_sim_build_lists(s)) {
         s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
         return s->fail.code;
     }
-    forces(s, (double)s->s.step * dt);
-    /* correct: flat loops over all 3 n components, which the compiler
-     * vectorises; the new accelerations are built in place of the forces */
-    double im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
-    double *restrict an = s->force;
-    for (size_t k = 0; k < 3 * (size_t)n; k++) an[k] *= im;
-    for (uint32_t i = 0; i < n; i++) an[3 * (size_t)i + 2] -= g;
-    for (size_t k = 0; k < 3 * (size_t)n; k++) {
-        v[k] += (a[k] + an[k]) * hdt;
-        a[k] = an[k];
-    }
-    if (m->any_friction)
-        for (size_t k = 0; k < 3 * (size_t)n; k++) {
-            double aln = s->torque[k] * iI;
-            w[k] += (al[k] + aln) * hdt;
-            al[k] = aln;
-        }
+    forces(s, (double)s->s.step * s->m.dt);
+    correct(s);
+    const double *a = s->s.acc, *w = s->s.omega;
     /* only a contact can make a force non-finite: check the touched grains */
     if (!s->fail.code)
         for (uint32_t i = 0; i < n; i++)

@@ -77,11 +77,11 @@ typedef struct {
     uint32_t *nbr_start, *nbr;    /* both directions of the pair list (n + 1, CSR) */
     size_t nbr_cap;
     /* free-flight skipping (gs_freeflight.c): grain i provably touches
-     * nothing up to and including step free_until[i], so its contact search
-     * is skipped; its motion is still integrated every step, so results are
-     * bit-identical to searching everything */
+     * nothing before step next_search[i], so its contact search is skipped
+     * until then (0: search every step); its motion is still integrated every
+     * step, so results are bit-identical to searching everything */
     int skip;
-    uint64_t *free_until;
+    uint64_t *next_search;
     /* cell grid for building grain lists */
     int nc;                       /* cells per side, 0 = all pairs */
     double cell;
