@@ -65,21 +65,38 @@ fi
 echo
 echo "== simulator: the paper's scene, dt = t_n/100, one core, against LAMMPS in the same run"
 echo "(gransim: 0.3 s simulated after placement; LAMMPS: bench/lammps, transient phase without output, 0.1 s)"
-printf '%-6s %-5s %12s %14s %16s %12s\n' phi N "ns/grain-step" "gransim s/s" "LAMMPS s/s" "ratio"
+printf '%-5s %-4s %10s %10s %9s %9s %9s %9s %11s %9s %9s\n' phi N "plain ns" "skip ns" "plain s/s" "skip s/s" \
+    "skip/pl" "contact%" "searched%" "LAMMPS s/s" "L/skip"
+sim() { # N INTEGRATOR: "ns-per-grain-step wall-s-per-sim-s contact% searched%"
+    "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --transient 0.3 --time 0 --every 0.3 --seed 5 \
+        --integrator "$2" -o /dev/null 2>&1 |
+        awk '/ns per grain-step/ { for (i = 1; i <= NF; i++) { if ($i == "ns") ns = $(i - 1); if ($i == "simulated") r = $(i - 1) } }
+             /with a contact/ { c = $6; s = $(NF - 1) }
+             END { printf "%s %.4g %s %s", ns, 1 / r, c, s }'
+}
 for pair in "0.15 252" "0.35 588"; do
     set -- $pair
     phi=$1 n=$2
-    g=$("$BIN/gransim" --substrate "$D/sub.gfr" --n "$n" --transient 0.3 --time 0 --every 0.3 --seed 5 -o /dev/null 2>&1 |
-        awk '/ns per grain-step/ { for (i = 1; i <= NF; i++) { if ($i == "ns") ns = $(i - 1); if ($i == "simulated") r = $(i - 1) } }
-             END { printf "%s %.4g", ns, 1 / r }')
-    ns=${g% *} gw=${g#* }
+    set -- $(sim "$n" plain) $(sim "$n" skip)
+    pns=$1 pw=$2 sns=$5 sw=$6 contact=$7 searched=$8
     if command -v lmp >/dev/null 2>&1; then
         lw=$(sh "$HERE/lammps/run.sh" -n -s 5 phi="$phi" ttrans=0.1 trec=0.01 tdump=0.01 2>&1 |
             awk '/^run.sh: transient/ { for (i = 1; i <= NF; i++) if ($i == "wall" && $(i + 1) == "s") w = $(i - 1) } END { print w }')
-        ratio=$(awk -v a="$lw" -v b="$gw" 'BEGIN { printf "%.1fx", a / b }')
+        ratio=$(awk -v a="$lw" -v b="$sw" 'BEGIN { printf "%.1fx", a / b }')
     else
-        lw="(no lmp)" ratio=-
+        lw="-" ratio="(no lmp)"
     fi
-    printf '%-6s %-5s %12s %14s %16s %12s\n' "$phi" "$n" "$ns" "$gw" "$lw" "$ratio"
+    printf '%-5s %-4s %10s %10s %9s %9s %9s %9s %11s %9s %9s\n' "$phi" "$n" "$pns" "$sns" "$pw" "$sw" \
+        "$(awk -v a="$pw" -v b="$sw" 'BEGIN { printf "%.2fx", a / b }')" "$contact" "$searched" "$lw" "$ratio"
 done
-echo "(s/s: wall seconds per simulated second; LAMMPS: apt-get install lammps)"
+echo "(ns: per grain-step; s/s: wall seconds per simulated second; contact%: grain-steps with a contact, the"
+echo " floor of the search work; searched%: grain-steps whose contacts were searched; LAMMPS: apt-get install lammps)"
+
+echo
+echo "== analysis tools against decompression alone and MDAnalysis (each makes its trajectory once)"
+for b in msd vdf rdf; do
+    echo "-- $b"
+    bash "$HERE/${b}_speed.sh" "$BIN" 2>&1 | grep -v '^$'
+done
+echo "-- mksubstrate"
+sh "$HERE/substrate_speed.sh" "$BIN" 2>&1

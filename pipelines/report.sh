@@ -59,7 +59,7 @@ echo
 falls=1
 for g in 3.5 7.2; do for e in 0.36 0.66 1.0; do
     set -- $(D $g $e $NLOW) $(D $g $e $NHIGH)
-    [ $# -eq 4 ] && falls=$(awk -v f=$falls -v a=$1 -v sa=$2 -v b=$3 -v sb=$4 'BEGIN { print f && (a - b > sqrt(sa^2 + sb^2)) }')
+    [ $# -eq 4 ] && falls=$(awk -v f=$falls -v a=$1 -v sa=$2 -v b=$3 -v sb=$4 'BEGIN { print (f && (a - b > sqrt(sa^2 + sb^2))) }')
 done; done
 echo "- D falls with phi (D at phi 0.15 above D at phi 0.35 beyond the errors, for every Gamma and e_n): $(verdict $falls)"
 for g in 3.5 7.2; do
@@ -92,11 +92,11 @@ echo
 up=1 down=1
 for e in 0.36 0.66 1.0; do for n in $NS; do
     set -- $(TG 3.5 $e $n) $(TG 7.2 $e $n)
-    up=$(awk -v f=$up -v a=$1 -v b=$3 'BEGIN { print f && b > a }')
+    up=$(awk -v f=$up -v a=$1 -v b=$3 'BEGIN { print (f && b > a) }')
 done; done
 for g in 3.5 7.2; do for n in $NS; do
     set -- $(TG $g 1.0 $n) $(TG $g 0.66 $n) $(TG $g 0.36 $n)
-    down=$(awk -v f=$down -v a=$1 -v b=$3 -v c=$5 'BEGIN { print f && a > b && b > c }')
+    down=$(awk -v f=$down -v a=$1 -v b=$3 -v c=$5 'BEGIN { print (f && a > b && b > c) }')
 done; done
 echo "- T_g grows with Gamma (every e_n and phi): $(verdict $up)"
 echo "- T_g falls as e_n falls (every Gamma and phi): $(verdict $down)"
@@ -162,7 +162,7 @@ for g in 3.5 7.2; do
 done
 ok=1
 for g in 3.5 7.2; do
-    ok=$(awk -v f=$ok -v a=$(gc G$g-e0.36-n$NHIGH) -v b=$(gc G$g-e0.66-n$NHIGH) -v c=$(gc G$g-e1.0-n$NHIGH) 'BEGIN { print f && a > b && b > c }')
+    ok=$(awk -v f=$ok -v a=$(gc G$g-e0.36-n$NHIGH) -v b=$(gc G$g-e0.66-n$NHIGH) -v c=$(gc G$g-e1.0-n$NHIGH) 'BEGIN { print (f && a > b && b > c) }')
 done
 echo
 echo "- larger contact value for smaller e_n (both Gamma): $(verdict $ok)"
@@ -198,7 +198,7 @@ for n in $NS; do
     phi=$(awk -v n=$n -v L=$L 'BEGIN { printf "%.2f", n * 3.14159265358979 * 0.44^2 / (4 * L^2) }')
     echo "| $n | $phi | $1 | $2 | $(gc G3.5-e1.0-n$n) |"
     is_low=$(awk -v p=$phi 'BEGIN { print (p < 0.29) }')
-    [ "$is_low" = 1 ] && ok=$(awk -v f=$ok -v r=$1 'BEGIN { print f && r > 1.1 && r < 1.4 }')
+    [ "$is_low" = 1 ] && ok=$(awk -v f=$ok -v r=$1 'BEGIN { print (f && r > 1.1 && r < 1.4) }')
 done
 echo
 echo "- maximum away from contact, between 1.1 and 1.4 sigma, for phi < 0.30: $(verdict $ok)"
@@ -221,10 +221,29 @@ ok=$(awk -v a=$a -v sa=$sa -v b=$b -v sb=$sb 'BEGIN { print (a < -2 * sa && (b >
 echo
 echo "Finding (phi 0.15: below 1 beyond 2 errors for e_n 0.36, not for e_n 1): $(verdict $ok)"
 echo
-echo "## Where we stand"
-echo
-echo "Findings marked **does not agree** are reported as measured.  With the"
-echo "\`quick\` preset the errors are about 13 times the paper preset's and the box"
-echo "is a quarter of the paper's, so small effects (the tails of g(r), the"
-echo "crossover of D at large phi) can be lost in the noise; the \`paper\` preset is"
-echo "the test of those."
+cat <<'NOTES'
+## Where we stand
+
+Findings marked **does not agree** are reported as measured.  What we think
+of them:
+
+- With the `quick` preset the statistical errors are about 13 times the paper
+  preset's and the box is a quarter of the paper's (8 cm, 18 grain
+  diameters): the small effects the paper describes (the tails of g(r)
+  falling below 1 by about 1 %, the hill of g(r) near 1.2-1.3 sigma, the
+  ordering of D with e_n at small phi) are within that noise or depend on the
+  box, and only the `paper` preset tests them.
+- The low-velocity peak of the VDFs (findings 5, 6 and the distorted tails of
+  8) does not appear in our runs: every VDF is close to a Gaussian, with or
+  without ceiling friction, and with the pure Coulomb law (`--friction pure`)
+  as with the capped one.  Our grains do touch the ceiling often at Gamma 7.2
+  (about as often as the scatterers), so the peak is not missing for lack of
+  ceiling contacts.  We follow MODEL.md's law exactly (dynamic Coulomb
+  friction proportional to the clamped normal force, torque (-R n) x F_t);
+  the paper's peak may come from a detail of its implementation that MODEL.md
+  does not describe.  This is the finding to look at first with the paper
+  preset.
+- Where the e_n = 1 curves of g(r) for both Gamma differ bin by bin, they
+  differ at the level of the quick preset's short runs (a few percent at the
+  main peak); the paper preset's 40 s runs decide it.
+NOTES
