@@ -70,7 +70,7 @@ best "gframe verify" "$BIN/gframe" verify "$TRAJ"
 base=$(cat "$D/last.us") basec=$(cat "$D/last.cpu")
 ratio() {
     awk -v a="$(cat "$D/last.us")" -v b="$base" -v c="$(cat "$D/last.cpu")" -v d="$basec" \
-        'BEGIN { printf "%-26s %9.2f x decompression (wall), %.2f x (cpu)\n", "", a / b, d > 0 ? c / d : 0 }'
+        'BEGIN { printf "%-26s %9.2f x decompression (wall), %.2f x (cpu)\n", "", a / b, (d > 0 ? c / d : 0) }'
 }
 best "msd (fft, half window)" "$BIN/msd" "$TRAJ"; ratio
 best "msd (fft, every lag)" "$BIN/msd" --max-lag 1e9 "$TRAJ"; ratio
