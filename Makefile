@@ -86,9 +86,14 @@ $(O)/bench/%: bench/%.c $(TOOL_LIBS) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TOOL_LIBS) $(LIBS)
 
+# Under sanitizers the library's own tests check for leaks too; the programs
+# exit on errors and signals without freeing what the OS reclaims anyway, so
+# leak detection is off for them (every other sanitizer check stays on).
+TOOL_TEST_ENV := $(if $(SANITIZE),ASAN_OPTIONS=detect_leaks=0)
 check: all $(TESTS)
 	@command -v prove >/dev/null || { echo "make: prove (Debian package perl) is needed to run the tests" >&2; exit 1; }
-	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f $(TESTS) tests/*.sh
+	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f $(TESTS)
+	$(TOOL_TEST_ENV) GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f tests/*.sh
 
 # Slower checks: cross-checks against MDAnalysis (Debian python3-mdanalysis)
 # and the quick preset of the figure pipeline.
