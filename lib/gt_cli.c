@@ -394,6 +394,31 @@ void gt_output_abort(gt_output *out)
     out->tmp = out->path = NULL;
 }
 
+FILE *gt_text_open(const char *path, gt_output *out)
+{
+    gt_output_open(out, path, 0);
+    FILE *f = out->path ? fdopen(out->fd, "w") : stdout;
+    if (!f) gt_die("%s: %s", path, strerror(errno));
+    return f;
+}
+
+void gt_text_close(FILE *f, gt_output *out)
+{
+    if (!out->path) {
+        gt_close_stdout();
+        return;
+    }
+    if (fflush(f) || ferror(f)) {
+        int e = errno;
+        gt_output_abort(out);
+        gt_die("%s: %s", out->path, strerror(e));
+    }
+    int fd = dup(out->fd);
+    fclose(f); /* closes out->fd; keep a duplicate for the commit's fsync */
+    out->fd = fd;
+    gt_output_commit(out);
+}
+
 void gt_close_stdout(void)
 {
     if (fflush(stdout) || ferror(stdout)) {

@@ -98,6 +98,11 @@ void gt_output_open(gt_output *out, const char *path, int binary);
 void gt_output_commit(gt_output *out);
 /* Remove the temporary file (after an error). */
 void gt_output_abort(gt_output *out);
+/* A text output (a table, a dump): gt_output_open with binary 0, as a FILE.
+ * gt_text_close flushes with a check and moves a file into place (exits 1 on
+ * failure, after removing the temporary file). */
+FILE *gt_text_open(const char *path, gt_output *out);
+void gt_text_close(FILE *f, gt_output *out);
 /* Close stdout with a check, so a full disk is never silent (call at exit of
  * text-writing tools). */
 void gt_close_stdout(void);

@@ -58,31 +58,6 @@ static const gt_tool tool = {
 
 /* ---- text output (as gframe.c's; belongs in lib/gt) ---------------------- */
 
-static FILE *open_text_output(const char *path, gt_output *out)
-{
-    gt_output_open(out, path, 0);
-    FILE *f = out->path ? fdopen(out->fd, "w") : stdout;
-    if (!f) gt_die("%s: %s", path, strerror(errno));
-    return f;
-}
-
-static void close_text_output(FILE *f, gt_output *out)
-{
-    if (!out->path) {
-        gt_close_stdout();
-        return;
-    }
-    if (fflush(f) || ferror(f)) {
-        int e = errno;
-        gt_output_abort(out);
-        gt_die("%s: %s", out->path, strerror(e));
-    }
-    int fd = dup(out->fd);
-    fclose(f);
-    out->fd = fd;
-    gt_output_commit(out);
-}
-
 /* ---- reading tables --------------------------------------------------------- */
 
 typedef struct {
@@ -417,7 +392,7 @@ int main(int argc, char **argv)
                 slope);
 
     gt_output out;
-    FILE *fp = open_text_output(gt_str(&o, "output"), &out);
+    FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
     gt_group *groups = calloc((size_t)R, sizeof *groups);
     char **names = calloc((size_t)R, sizeof *names);
     if (!groups || !names) gt_die("out of memory");
@@ -447,7 +422,7 @@ int main(int argc, char **argv)
     fprintf(fp, "# realisations: %d\n", R);
     fprintf(fp, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %zu\n", F.D, D_err, F.c, c_err, F.chi2_red, slope,
             x[0], x[n - 1], n);
-    close_text_output(fp, &out);
+    gt_text_close(fp, &out);
     for (int k = 0; k < R; k++) table_free(&tb[k]);
     free(tb), free(groups), free(names), free(start);
     free(x), free(y), free(w), free(yk), free(Dk), free(ck);

@@ -77,31 +77,6 @@ static const struct sub {
 
 /* ---- shared pieces ----------------------------------------------------- */
 
-static FILE *open_text_output(const char *path, gt_output *out)
-{
-    gt_output_open(out, path, 0);
-    FILE *f = out->path ? fdopen(out->fd, "w") : stdout;
-    if (!f) gt_die("%s: %s", path, strerror(errno));
-    return f;
-}
-
-static void close_text_output(FILE *f, gt_output *out)
-{
-    if (!out->path) {
-        gt_close_stdout();
-        return;
-    }
-    if (fflush(f) || ferror(f)) {
-        int e = errno;
-        gt_output_abort(out);
-        gt_die("%s: %s", out->path ? out->path : "output", strerror(e));
-    }
-    int fd = dup(out->fd);
-    fclose(f); /* closes out->fd; keep a duplicate for the commit's fsync */
-    out->fd = fd;
-    gt_output_commit(out);
-}
-
 /* Writer over an output, with the input scene plus our history line. */
 static gf_writer *open_writer(gt_output *out, const gt_opts *o, const gf_scene *scene, int argc, char **argv,
                               const gf_write_opts *wo)
@@ -306,7 +281,7 @@ static int run_dump(gt_opts *o, int argc, char **argv)
     long only = gt_str(o, "particle") ? gt_int(o, "particle", 0, GF_MAX_PARTICLES - 1) : -1;
     gf_reader *r = gt_open_inputs(o->args, o->nargs);
     gt_output out;
-    FILE *fp = open_text_output(gt_str(o, "output"), &out);
+    FILE *fp = gt_text_open(gt_str(o, "output"), &out);
     if (gt_flag(o, "substrate")) {
         const double *xy;
         uint32_t ns = gf_reader_substrate(r, &xy);
@@ -314,7 +289,7 @@ static int run_dump(gt_opts *o, int argc, char **argv)
         print_header(fp, gf_reader_scene(r), "scatterer centres");
         fprintf(fp, "# columns: k x y (cm)\n");
         for (uint32_t k = 0; k < ns; k++) fprintf(fp, "%u %.17g %.17g\n", k, xy[2 * k], xy[2 * k + 1]);
-        close_text_output(fp, &out);
+        gt_text_close(fp, &out);
         gf_reader_close(r);
         return 0;
     }
@@ -349,7 +324,7 @@ static int run_dump(gt_opts *o, int argc, char **argv)
         gt_die_reader(r, rc);
     }
     if (all && !checked) print_columns(fp, fields);
-    close_text_output(fp, &out);
+    gt_text_close(fp, &out);
     gf_reader_close(r);
     return 0;
 }
@@ -613,7 +588,7 @@ static int run_xyz(gt_opts *o, int argc, char **argv)
     const double *xy;
     uint32_t ns = with_sub ? gf_reader_substrate(r, &xy) : 0;
     gt_output out;
-    FILE *fp = open_text_output(gt_str(o, "output"), &out);
+    FILE *fp = gt_text_open(gt_str(o, "output"), &out);
     gf_frame f;
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
@@ -640,7 +615,7 @@ static int run_xyz(gt_opts *o, int argc, char **argv)
         gt_output_abort(&out);
         gt_die_reader(r, rc);
     }
-    close_text_output(fp, &out);
+    gt_text_close(fp, &out);
     gf_reader_close(r);
     return 0;
 }

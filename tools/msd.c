@@ -110,31 +110,6 @@ typedef struct {
 
 /* ---- text output (as gframe.c's; belongs in lib/gt) ---------------------- */
 
-static FILE *open_text_output(const char *path, gt_output *out)
-{
-    gt_output_open(out, path, 0);
-    FILE *f = out->path ? fdopen(out->fd, "w") : stdout;
-    if (!f) gt_die("%s: %s", path, strerror(errno));
-    return f;
-}
-
-static void close_text_output(FILE *f, gt_output *out)
-{
-    if (!out->path) {
-        gt_close_stdout();
-        return;
-    }
-    if (fflush(f) || ferror(f)) {
-        int e = errno;
-        gt_output_abort(out);
-        gt_die("%s: %s", out->path, strerror(e));
-    }
-    int fd = dup(out->fd);
-    fclose(f);
-    out->fd = fd;
-    gt_output_commit(out);
-}
-
 static void *xmalloc(size_t n)
 {
     void *p = malloc(n ? n : 1);
@@ -698,7 +673,7 @@ static void write_per_grain(const char *path, const config *c, const result *res
                             int argc, char **argv, const gt_group *groups, int ng)
 {
     gt_output out;
-    FILE *fp = open_text_output(path, &out);
+    FILE *fp = gt_text_open(path, &out);
     size_t cols = 0;
     for (int k = 0; k < R; k++) cols += res[k].n;
     size_t len = 16 + cols * 32;
@@ -721,7 +696,7 @@ static void write_per_grain(const char *path, const config *c, const result *res
         fputc('\n', fp);
         if (ferror(fp)) break;
     }
-    close_text_output(fp, &out);
+    gt_text_close(fp, &out);
 }
 
 int main(int argc, char **argv)
@@ -755,14 +730,14 @@ int main(int argc, char **argv)
     combine(res, ng, ensemble, &tb);
     if (pg) write_per_grain(pg, &c, res, ng, &tb, argc, argv, groups, ng);
     gt_output out;
-    FILE *fp = open_text_output(gt_str(&o, "output"), &out);
+    FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
     gt_table_header(fp, argc, argv, groups, ng, res[0].scene, "lag[s] msd[cm^2] stderr[cm^2] samples");
     summary(fp, &c, res, ng, ensemble, &tb);
     for (long m = 0; m < tb.nlag; m++) {
         fprintf(fp, "%.17g %.17g %.17g %.17g\n", (double)tb.lag[m] * tb.dt, tb.msd[m], tb.err[m], tb.samples[m]);
         if (ferror(fp)) break;
     }
-    close_text_output(fp, &out);
+    gt_text_close(fp, &out);
     for (int k = 0; k < ng; k++) {
         free(res[k].lag), free(res[k].mean), free(res[k].m2), free(res[k].samples), free(res[k].grain);
         gf_scene_free(res[k].scene);

@@ -473,31 +473,6 @@ static void welford(double *mean, double *m2, const double *x, int nbins, int co
     }
 }
 
-static FILE *open_text_output(const char *path, gt_output *out)
-{
-    gt_output_open(out, path, 0);
-    FILE *f = out->path ? fdopen(out->fd, "w") : stdout;
-    if (!f) gt_die("%s: %s", path, strerror(errno));
-    return f;
-}
-
-static void close_text_output(FILE *f, gt_output *out)
-{
-    if (!out->path) {
-        gt_close_stdout();
-        return;
-    }
-    if (fflush(f) || ferror(f)) {
-        int e = errno;
-        gt_output_abort(out);
-        gt_die("%s: %s", out->path, strerror(e));
-    }
-    int fd = dup(out->fd);
-    fclose(f); /* closes out->fd; keep a duplicate for the commit's fsync */
-    out->fd = fd;
-    gt_output_commit(out);
-}
-
 /* The first bin whose lower edge is at or beyond r = 1 sigma. */
 static int contact_bin(const geometry *g)
 {
@@ -523,7 +498,7 @@ int main(int argc, char **argv)
     if (ensemble && ngroups < 2)
         gt_usage("--ensemble needs at least 2 realisations for the error (got %d)", ngroups);
     gt_output out;
-    FILE *fp = open_text_output(gt_str(&o, "output"), &out);
+    FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
 
     geometry g = {0};
     int have_geom = 0;
@@ -595,7 +570,7 @@ int main(int argc, char **argv)
     for (int k = 0; k < g.nbins && !ferror(fp); k++)
         fprintf(fp, "%.17g %.17g %.17g %llu\n", 0.5 * (g.edge[k] + g.edge[k + 1]) / g.sigma, gk[k], se[k],
                 2ULL * (unsigned long long)total[k]);
-    close_text_output(fp, &out);
+    gt_text_close(fp, &out);
 
     free(gk), free(mean), free(m2), free(total), free(se), free(g.edge);
     gf_scene_free(scene);

@@ -423,31 +423,6 @@ static void tail_fits(const per_group *pg, const double *Ps, double w, fit_range
 
 /* ---- output ------------------------------------------------------------- */
 
-static FILE *open_text_output(const char *path, gt_output *out)
-{
-    gt_output_open(out, path, 0);
-    FILE *f = out->path ? fdopen(out->fd, "w") : stdout;
-    if (!f) gt_die("%s: %s", path, strerror(errno));
-    return f;
-}
-
-static void close_text_output(FILE *f, gt_output *out)
-{
-    if (!out->path) {
-        gt_close_stdout();
-        return;
-    }
-    if (fflush(f) || ferror(f)) {
-        int e = errno;
-        gt_output_abort(out);
-        gt_die("%s: %s", out->path, strerror(e));
-    }
-    int fd = dup(out->fd);
-    fclose(f); /* closes out->fd; keep a duplicate for the commit's fsync */
-    out->fd = fd;
-    gt_output_commit(out);
-}
-
 static void print_fit(FILE *fp, const fit_range *fr)
 {
     fprintf(fp, "# %s-range: %.17g %.17g\n", fr->name, fr->from, fr->to);
@@ -687,7 +662,7 @@ int main(int argc, char **argv)
 
     /* Nothing is written before everything is computed. */
     gt_output out;
-    FILE *fp = open_text_output(gt_str(&o, "output"), &out);
+    FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
     const char *cols = s.tails
         ? "c lnc P P-stderr y y-stderr y-gauss (c = |v_i| / v_ci, bin centre; lnc = ln c; P: density of c, x and y "
           "and both signs averaged; y = -ln(-ln(P/P(0))); y-gauss: the same of the Gaussian bin averages; all "
@@ -699,7 +674,7 @@ int main(int argc, char **argv)
     write_summary(fp, &s, &in, &res);
     if (s.tails) write_tails(fp, &s, &res);
     else write_histograms(fp, &s, &res);
-    close_text_output(fp, &out);
+    gt_text_close(fp, &out);
 
     results_free(&res);
     input_free(&in);
