@@ -86,6 +86,17 @@ static int emit_record(gf_writer *w, uint32_t type, const unsigned char *payload
     return rc;
 }
 
+/* The field's quantised values of this frame become the previous frame's,
+ * the state delta coding continues from. */
+static void delta_advance(gf_writer *w, int field, double quantum)
+{
+    int64_t *t = w->q[0][field];
+    w->q[0][field] = w->q[1][field];
+    w->q[1][field] = t;
+    w->has_prev[field] = 1;
+    w->prev_quantum[field] = quantum;
+}
+
 static int fail(gf_writer *w, int rc)
 {
     if (rc < 0 && !w->err) w->err = rc;
@@ -194,13 +205,7 @@ static int absorb_frame(gf_writer *w, const unsigned char *p, size_t len)
             if (!rc)
                 rc = gf_i_decode((int)enc, quantum, width, delta, w->body.data, raw, n,
                                  delta ? w->q[0][field] : NULL, w->q[1][field], v);
-            if (!rc) {
-                int64_t *t = w->q[0][field];
-                w->q[0][field] = w->q[1][field];
-                w->q[1][field] = t;
-                w->has_prev[field] = 1;
-                w->prev_quantum[field] = quantum;
-            }
+            if (!rc) delta_advance(w, (int)field, quantum);
         } else {
             w->has_prev[field] = 0;
         }
@@ -417,15 +422,8 @@ int gf_writer_put_frame(gf_writer *w, const gf_frame *f)
         gf_i_put32(b + 8, (uint32_t)comp);
         gf_i_put32(b + 12, 0);
         gf_i_putf64(b + 16, quantum);
-        if (enc == GF_ENC_QUANT) {
-            int64_t *t = w->q[0][k];
-            w->q[0][k] = w->q[1][k];
-            w->q[1][k] = t;
-            w->has_prev[k] = 1;
-            w->prev_quantum[k] = quantum;
-        } else {
-            w->has_prev[k] = 0;
-        }
+        if (enc == GF_ENC_QUANT) delta_advance(w, k, quantum);
+        else w->has_prev[k] = 0;
     }
     if (!rc) {
         uint64_t offset = w->bytes, record = w->records;

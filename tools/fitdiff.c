@@ -56,8 +56,6 @@ static const gt_tool tool = {
 #define MIN_POINTS 3
 #define LAG_REL 1e-9 /* lags of two tables are the same within this */
 
-/* ---- text output (as gframe.c's; belongs in lib/gt) ---------------------- */
-
 /* ---- reading tables --------------------------------------------------------- */
 
 typedef struct {

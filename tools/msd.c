@@ -108,8 +108,6 @@ typedef struct {
     double max_bytes;
 } config;
 
-/* ---- text output (as gframe.c's; belongs in lib/gt) ---------------------- */
-
 static void *xmalloc(size_t n)
 {
     void *p = malloc(n ? n : 1);
