@@ -100,3 +100,7 @@ for b in msd vdf rdf; do
 done
 echo "-- mksubstrate"
 sh "$HERE/substrate_speed.sh" "$BIN" 2>&1
+
+echo
+echo "== run time against error (dt = t_n/10 ... t_n/400, both integrators)"
+sh "$HERE/work_precision.sh" "$BIN" "$BB"

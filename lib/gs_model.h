@@ -27,6 +27,9 @@
 #define GS_PAPER_DT_PER_TN 100.0 /* dt = t_n / 100 */
 #define GS_GRAVITY 981.0         /* cm/s^2 */
 #define GS_PI 3.14159265358979323846
+/* The largest dt found to keep T_g, D and g(r) at contact within statistical
+ * error of a t_n/400 run (make bench, work-precision table): t_n/20. */
+#define GS_DT_ACCURATE_DIV 20.0
 /* Plate separation h = 1.6 sigma_s + sigma_hs / 4 (section "Simulation"). */
 #define GS_PAPER_GAP (1.6 * GS_PAPER_SIGMA + GS_PAPER_SIGMA_HS / 4)
 

@@ -690,6 +690,11 @@ static void report_start(const run *r)
     gt_warn("%u grains, %u scatterers, L = %g cm, Gamma = %.3g, dt = %.3g s, %.6g s transient + %.6g s recorded",
             r->sim.s.n, r->sim.s.nsub, m->L, m->amplitude * m->w * m->w / (m->gravity > 0 ? m->gravity : 1), m->dt,
             r->transient, r->time);
+    /* What make bench's work-precision table measured (bench/work_precision.sh). */
+    if (m->dt > m->tn / GS_DT_ACCURATE_DIV)
+        gt_warn("dt = t_n/%.3g is coarse: at t_n/10 T_g came out 4%% off the t_n/400 value (3 statistical errors of a "
+                "4 s run) and single restitutions up to 0.06 off; t_n/%g and finer stayed within the errors",
+                m->tn / m->dt, GS_DT_ACCURATE_DIV);
     for (int k = 0; k < GS_NTYPES; k++) {
         if (k == GS_SCATTERER && !r->sim.s.nsub) continue;
         if (k == GS_CEILING) continue; /* same law as the floor */
