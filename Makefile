@@ -3,6 +3,7 @@
 #   make                 build the library and every program into build/
 #   make check           build and run the whole test suite (TAP, via prove)
 #   make check SANITIZE=address,undefined   the same under sanitizers (build-san/)
+#   make fuzz            libFuzzer on the stream reader and the scene parser (clang)
 #   make demo            run the main pipeline on a small default scene (about a minute)
 #   make bench           speed measurements (not assertions), machine noted
 #   make install PREFIX=/usr/local   programs, libgframe, header, pkg-config, man pages
@@ -44,7 +45,7 @@ TESTS := $(TEST_SRC:tests/%.c=$(O)/tests/%.t)
 BENCHES := $(BENCH_SRC:bench/%.c=$(O)/bench/%)
 
 .SECONDARY:
-.PHONY: all check check-long demo bench install uninstall clean deps checkman
+.PHONY: all check check-long demo fuzz bench install uninstall clean deps checkman
 all: $(O)/deps.ok $(O)/libgframe.a $(PROGS)
 
 # Headers we need and where they come from: install them when we can.
@@ -106,6 +107,24 @@ checkman: all
 
 demo: all
 	@sh mk/demo.sh $(BIN)
+
+# Fuzzing with libFuzzer (clang): the stream reader (every record type and
+# encoding; seeds are real streams) and the scene parser.  FUZZ_TIME seconds
+# each (default 60; the project's campaigns ran 1500).  New crashes are left
+# in build-fuzz/; copy them into tests/fuzz/crashes-TARGET/ to keep them as
+# regression tests (make check replays both directories).
+FUZZ_TIME ?= 60
+FUZZ_CC ?= clang
+FUZZ_FLAGS := -O1 -g -std=c11 -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64 -Ilib -fsanitize=address,undefined
+fuzz:
+	@command -v $(FUZZ_CC) >/dev/null || { echo "make: fuzzing needs clang (apt-get install clang)" >&2; exit 1; }
+	@mkdir -p build-fuzz/obj
+	for f in $(GF_SRC); do $(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -c $$f -o build-fuzz/obj/$$(basename $$f .c).o || exit 1; done
+	for t in reader scene; do \
+	  $(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer tests/fuzz/fuzz_$$t.c build-fuzz/obj/*.o -lz -lm -o build-fuzz/fuzz_$$t || exit 1; \
+	  mkdir -p build-fuzz/corpus-$$t && cp tests/fuzz/corpus-$$t/* build-fuzz/corpus-$$t/; \
+	  (cd build-fuzz && ./fuzz_$$t -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 corpus-$$t) || exit 1; \
+	done
 
 bench: all $(BENCHES)
 	@sh bench/run.sh $(BIN) $(O)/bench
