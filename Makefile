@@ -71,7 +71,7 @@ $(O)/libgtool.a: $(GT_OBJ)
 $(O)/libgsim.a: $(GS_OBJ)
 	$(AR) rcs $@ $^
 
-$(O)/tools/%.o: tools/%.c lib/gframe.h lib/gtool.h $(wildcard tools/*.h) | $(O)/deps.ok
+$(O)/tools/%.o: tools/%.c $(wildcard lib/*.h) $(wildcard tools/*.h) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itools -c -o $@ $<
 
@@ -79,11 +79,11 @@ $(BIN)/%: $(O)/tools/%.o $(TOOL_LIBS)
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LIBS)
 
-$(O)/tests/%.t: tests/%.c tests/tap.h $(TOOL_LIBS) | $(O)/deps.ok
+$(O)/tests/%.t: tests/%.c tests/tap.h $(wildcard lib/*.h) $(wildcard tests/fuzz/*) $(TOOL_LIBS) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(TOOL_LIBS) $(LIBS)
 
-$(O)/bench/%: bench/%.c $(TOOL_LIBS) | $(O)/deps.ok
+$(O)/bench/%: bench/%.c $(wildcard lib/*.h) $(TOOL_LIBS) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TOOL_LIBS) $(LIBS)
 

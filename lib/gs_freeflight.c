@@ -84,8 +84,8 @@ void gs_freeflight_update(gs_sim *s)
     double dt = s->m.dt, zf = gs_floor_z(&s->m, (double)step * dt);
     /* Touched grains change course: they and their neighbours (whose
      * certificates assumed their free flight) are searched next step. */
-    for (uint32_t i = 0; i < n; i++) {
-        if (!s->touched[i]) continue;
+    for (uint32_t t = 0; t < s->ntouched; t++) {
+        uint32_t i = s->tlist[t];
         ns[i] = 0;
         for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++)
             if (ns[s->nbr[q]] > step + 1) ns[s->nbr[q]] = step + 1;

@@ -44,6 +44,11 @@ int gs_sim_init(gs_sim *s)
     s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
     s->nbr_start = xcalloc((size_t)n + 2, sizeof(uint32_t), &bad);
     s->next_search = xcalloc(n, sizeof(uint64_t), &bad);
+    s->tlist = xcalloc(n, sizeof(uint32_t), &bad);
+    s->prev_tlist = xcalloc(n, sizeof(uint32_t), &bad);
+    s->busy = xcalloc(n, sizeof(uint32_t), &bad);
+    s->mark = xcalloc(n, 1, &bad);
+    s->all_busy = 1;
     /* Grain cells at least as wide as the list range sigma + skin; with
      * fewer than 3 per side the stencil would see a cell twice: all pairs. */
     double L = s->m.L;
@@ -98,6 +103,10 @@ void gs_sim_free(gs_sim *s)
     free(s->nbr_start);
     free(s->nbr);
     free(s->next_search);
+    free(s->tlist);
+    free(s->prev_tlist);
+    free(s->busy);
+    free(s->mark);
     free(s->sgrid_start);
     free(s->sgrid_index);
 }
@@ -280,8 +289,8 @@ static int note(gs_sim *s, int type, double xi, uint32_t i, uint32_t j)
 {
     s->c.contacts[type]++;
     if (xi > s->c.max_overlap[type]) s->c.max_overlap[type] = xi;
-    s->touched[i] = 1;
-    if (type == GS_SPHERE) s->touched[j] = 1;
+    if (!s->touched[i]) s->touched[i] = 1, s->tlist[s->ntouched++] = i;
+    if (type == GS_SPHERE && !s->touched[j]) s->touched[j] = 1, s->tlist[s->ntouched++] = j;
     if (xi > s->max_overlap_frac * s->m.sigma && !s->fail.code) {
         s->fail = (gs_failure){GS_EOVERLAP, s->s.step, i, j, type, xi};
         return 1;
@@ -376,9 +385,12 @@ static void forces(gs_sim *s, double t)
 {
     uint32_t n = s->s.n;
     const gs_model *m = &s->m;
-    memset(s->force, 0, 3 * (size_t)n * sizeof(double));
-    memset(s->torque, 0, 3 * (size_t)n * sizeof(double));
-    memset(s->touched, 0, n);
+    /* forces and torques are zero except where the last step touched
+     * (correct() cleared those); the touched flags are cleared by the list */
+    for (uint32_t q = 0; q < s->ntouched; q++) s->touched[s->tlist[q]] = 0;
+    memcpy(s->prev_tlist, s->tlist, s->ntouched * sizeof(uint32_t));
+    s->nprev = s->ntouched;
+    s->ntouched = 0;
     double zf = gs_floor_z(m, t), vzf = gs_floor_vz(m, t);
     uint64_t step = s->s.step, searched = 0;
     for (uint32_t i = 0; i < n; i++)
@@ -388,16 +400,22 @@ static void forces(gs_sim *s, double t)
         }
     s->c.grain_steps_searched += searched;
     grain_pairs(s);
-    uint64_t touched = 0;
-    for (uint32_t i = 0; i < n; i++) touched += s->touched[i];
-    s->c.grain_steps_in_contact += touched;
+    s->c.grain_steps_in_contact += s->ntouched;
     s->c.grain_steps += n;
+    /* busy: touched now or at the previous step */
+    s->nbusy = 0;
+    for (uint32_t q = 0; q < s->ntouched; q++) s->mark[s->busy[s->nbusy++] = s->tlist[q]] = 1;
+    for (uint32_t q = 0; q < s->nprev; q++)
+        if (!s->mark[s->prev_tlist[q]]) s->mark[s->busy[s->nbusy++] = s->prev_tlist[q]] = 1;
+    for (uint32_t q = 0; q < s->nbusy; q++) s->mark[s->busy[q]] = 0;
 }
 
 int gs_sim_prime(gs_sim *s)
 {
     uint32_t n = s->s.n;
     if (gs_sim_build_lists(s)) return -1;
+    memset(s->force, 0, 3 * (size_t)n * sizeof(double));
+    memset(s->torque, 0, 3 * (size_t)n * sizeof(double));
     memcpy(s->vstar, s->s.vel, 3 * (size_t)n * sizeof(double));
     memcpy(s->wstar, s->s.omega, 3 * (size_t)n * sizeof(double));
     forces(s, (double)s->s.step * s->m.dt);
@@ -407,14 +425,19 @@ int gs_sim_prime(gs_sim *s)
         s->s.alpha[k] = s->torque[k] / m->inertia;
     }
     for (uint32_t i = 0; i < n; i++) s->s.acc[3 * i + 2] -= m->gravity;
+    memset(s->force, 0, 3 * (size_t)n * sizeof(double));
+    memset(s->torque, 0, 3 * (size_t)n * sizeof(double));
+    s->all_busy = 1;
     s->c.grain_steps_in_contact = s->c.grain_steps = s->c.grain_steps_searched = 0;
     memset(s->c.contacts, 0, sizeof s->c.contacts);
     return GS_OK;
 }
 
-/* Move and predict (MODEL.md "Integration"), flat over all 3 n values.  The
- * restrict pointers live only inside these loops: the force code reads the
- * same arrays through the struct. */
+/* Move and predict (MODEL.md "Integration"): positions and predicted
+ * velocities flat over all 3 n values; predicted spins only where the spin
+ * acceleration may be non-zero (the busy grains of the last step; elsewhere
+ * w* = w already).  The restrict pointers live only inside these loops: the
+ * force code reads the same arrays through the struct. */
 static void move_predict(gs_sim *s)
 {
     size_t m3 = 3 * (size_t)s->s.n;
@@ -428,38 +451,59 @@ static void move_predict(gs_sim *s)
     if (s->m.any_friction) {
         double *restrict ws = s->wstar;
         const double *restrict w = s->s.omega, *restrict al = s->s.alpha;
-        for (size_t k = 0; k < m3; k++) ws[k] = w[k] + al[k] * dt;
-    }
-}
-
-/* Correct: the new accelerations are built in place of the forces. */
-static void correct(gs_sim *s)
-{
-    const gs_model *m = &s->m;
-    uint32_t n = s->s.n;
-    size_t m3 = 3 * (size_t)n;
-    double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
-    double *restrict an = s->force, *restrict v = s->s.vel, *restrict a = s->s.acc;
-    for (size_t k = 0; k < m3; k++) an[k] *= im;
-    for (uint32_t i = 0; i < n; i++) an[3 * (size_t)i + 2] -= g;
-    for (size_t k = 0; k < m3; k++) {
-        v[k] += (a[k] + an[k]) * hdt;
-        a[k] = an[k];
-    }
-    if (m->any_friction) {
-        double *restrict w = s->s.omega, *restrict al = s->s.alpha;
-        const double *restrict tq = s->torque;
-        for (size_t k = 0; k < m3; k++) {
-            double aln = tq[k] * iI;
-            w[k] += (al[k] + aln) * hdt;
-            al[k] = aln;
+        if (s->all_busy) {
+            for (size_t k = 0; k < m3; k++) ws[k] = w[k] + al[k] * dt;
+        } else {
+            for (uint32_t q = 0; q < s->nbusy; q++)
+                for (size_t k = 3 * (size_t)s->busy[q], e = k + 3; k < e; k++) ws[k] = w[k] + al[k] * dt;
         }
     }
 }
 
+/* Correct.  A grain away from contacts this step and the last has zero
+ * force and torque and a = (0, 0, -g), alpha = 0: of its update only
+ * v_z += (-g - g) dt/2 changes anything (the same arithmetic as for every
+ * grain, so the results are the same bits).  The busy grains get the whole
+ * update, and their forces and torques are cleared for the next step. */
+static void correct(gs_sim *s)
+{
+    const gs_model *m = &s->m;
+    uint32_t n = s->s.n;
+    double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
+    double *restrict f = s->force, *restrict v = s->s.vel, *restrict a = s->s.acc;
+    for (uint32_t i = 0; i < n; i++) {
+        size_t k = 3 * (size_t)i + 2;
+        double an = f[k] * im - g;
+        v[k] += (a[k] + an) * hdt;
+        a[k] = an;
+    }
+    int all = s->all_busy;
+    uint32_t nb = all ? n : s->nbusy;
+    double *restrict w = s->s.omega, *restrict al = s->s.alpha, *restrict tq = s->torque;
+    for (uint32_t q = 0; q < nb; q++) {
+        size_t k0 = 3 * (size_t)(all ? q : s->busy[q]);
+        for (size_t k = k0; k < k0 + 2; k++) {
+            double an = f[k] * im;
+            v[k] += (a[k] + an) * hdt;
+            a[k] = an;
+        }
+        if (m->any_friction)
+            for (size_t k = k0; k < k0 + 3; k++) {
+                double aln = tq[k] * iI;
+                w[k] += (al[k] + aln) * hdt;
+                al[k] = aln;
+            }
+    }
+    for (uint32_t q = 0; q < s->ntouched; q++) {
+        size_t k0 = 3 * (size_t)s->tlist[q];
+        f[k0] = f[k0 + 1] = f[k0 + 2] = 0;
+        tq[k0] = tq[k0 + 1] = tq[k0 + 2] = 0;
+    }
+    s->all_busy = 0;
+}
+
 int gs_sim_step(gs_sim *s)
 {
-    uint32_t n = s->s.n;
     move_predict(s);
     s->s.step++;
     if (lists_stale(s) && gs_sim_build_lists(s)) {
@@ -470,13 +514,12 @@ int gs_sim_step(gs_sim *s)
     correct(s);
     const double *a = s->s.acc, *w = s->s.omega;
     /* only a contact can make a force non-finite: check the touched grains */
-    if (!s->fail.code)
-        for (uint32_t i = 0; i < n; i++)
-            if (s->touched[i] && (!isfinite(a[3 * i]) || !isfinite(a[3 * i + 1]) || !isfinite(a[3 * i + 2]) ||
-                                  !isfinite(w[3 * i]) || !isfinite(w[3 * i + 1]) || !isfinite(w[3 * i + 2]))) {
-                s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
-                break;
-            }
+    for (uint32_t q = 0; q < s->ntouched && !s->fail.code; q++) {
+        uint32_t i = s->tlist[q];
+        if (!isfinite(a[3 * i]) || !isfinite(a[3 * i + 1]) || !isfinite(a[3 * i + 2]) || !isfinite(w[3 * i]) ||
+            !isfinite(w[3 * i + 1]) || !isfinite(w[3 * i + 2]))
+            s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
+    }
     if (s->skip) gs_freeflight_update(s);
     s->c.steps++;
     return s->fail.code;

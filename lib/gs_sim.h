@@ -65,6 +65,15 @@ typedef struct {
     /* work arrays */
     double *force, *torque, *vstar, *wstar; /* 3 n */
     unsigned char *touched;                 /* per grain, this step */
+    /* Grains whose accelerations may differ from free flight's (0, 0, -g) and
+     * zero spin acceleration: touched this step or the one before.  Every
+     * other grain has zero force and torque, a = (0, 0, -g), alpha = 0 and
+     * w* = w, so its correct step is v_z alone and its spin needs nothing. */
+    uint32_t *tlist, ntouched;              /* touched this step */
+    uint32_t *busy, nbusy;                  /* touched this step or the previous */
+    uint32_t *prev_tlist, nprev;
+    unsigned char *mark;
+    int all_busy;                           /* the next step treats every grain as busy */
     /* neighbour lists */
     double *ref;                  /* 2 n: horizontal positions at the last build */
     uint32_t *pair_start;         /* n + 1, CSR into pair */
