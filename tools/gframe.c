@@ -78,8 +78,7 @@ static const struct sub {
 /* ---- shared pieces ----------------------------------------------------- */
 
 /* Writer over an output, with the input scene plus our history line. */
-static gf_writer *open_writer(gt_output *out, const gt_opts *o, const gf_scene *scene, int argc, char **argv,
-                              const gf_write_opts *wo)
+static gf_writer *open_writer(gt_output *out, const gf_scene *scene, int argc, char **argv, const gf_write_opts *wo)
 {
     gf_scene *s = gf_scene_dup(scene);
     if (!s || gf_scene_add_history(s, "gframe", GT_VERSION, argc, argv)) gt_die("out of memory");
@@ -90,7 +89,6 @@ static gf_writer *open_writer(gt_output *out, const gt_opts *o, const gf_scene *
         gt_output_abort(out);
         gt_die("%s: %s", out->path ? out->path : "(stdout)", gf_strerror(rc));
     }
-    (void)o;
     return w;
 }
 
@@ -228,7 +226,7 @@ static int run_cat(gt_opts *o, int argc, char **argv)
         if (!gt_str(o, "encoding")) wo.encoding[k] = st.encoding[k];
         if (!gt_str(o, qkeys[k]) && st.encoding[k] == GF_ENC_QUANT) wo.quantum[k] = st.quantum[k];
     }
-    gf_writer *w = open_writer(&out, o, gf_reader_scene(r), argc, argv, &wo);
+    gf_writer *w = open_writer(&out, gf_reader_scene(r), argc, argv, &wo);
     const double *xy;
     uint32_t ns = gf_reader_substrate(r, &xy);
     int wrc = ns ? gf_writer_put_substrate(w, ns, xy) : GF_OK;
@@ -637,7 +635,7 @@ static int run_recover(gt_opts *o, int argc, char **argv)
     gf_write_opts_default(&wo);
     gt_output out;
     gt_output_open(&out, gt_str(o, "output"), 1);
-    gf_writer *w = open_writer(&out, o, gf_reader_scene(r), argc, argv, &wo);
+    gf_writer *w = open_writer(&out, gf_reader_scene(r), argc, argv, &wo);
     const double *xy;
     uint32_t ns = gf_reader_substrate(r, &xy);
     if (ns && (rc = gf_writer_put_substrate(w, ns, xy))) writer_failed(w, &out, rc);

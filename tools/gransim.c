@@ -630,7 +630,7 @@ static int same_file(const char *a, const char *b)
     return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
-static void open_output(run *r, const gt_opts *o, int argc, char **argv, const checkpoint *ck)
+static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
 {
     gf_scene *s = gf_scene_dup(r->scene);
     if (!s || gf_scene_add_history(s, "gransim", GT_VERSION, argc, argv)) gt_die("out of memory");
@@ -875,7 +875,7 @@ int main(int argc, char **argv)
     signal(SIGPIPE, SIG_IGN);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    open_output(&r, &o, argc, argv, ckp);
+    open_output(&r, argc, argv, ckp);
     if (!r.quiet) report_start(&r);
     int tty = isatty(2) && !r.quiet;
     r.wall0 = wall();
