@@ -655,13 +655,12 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
         if (r->out_fd < 0) gt_die("%s: %s", path, strerror(errno));
         rc = gf_writer_open(&r->w, r->out_fd, path, s, &r->wo);
         if (!rc && r->sim.s.nsub) rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub);
-        if (!rc && ck) rc = GF_OK; /* a continuation in a new file: frames go on from the checkpoint */
+        /* a continuation in a new file: its frames go on from the checkpoint */
     }
     if (rc) gt_die("%s: %s", path, gf_strerror(rc));
     if (!strcmp(path, "-") && r->sim.s.nsub && (rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub)))
         gt_die("(stdout): %s", gf_strerror(rc));
     gf_scene_free(s);
-    (void)o;
 }
 
 static void write_frame(run *r)
