@@ -45,7 +45,7 @@ TESTS := $(TEST_SRC:tests/%.c=$(O)/tests/%.t)
 BENCHES := $(BENCH_SRC:bench/%.c=$(O)/bench/%)
 
 .SECONDARY:
-.PHONY: all check check-long demo fuzz bench install uninstall clean deps checkman
+.PHONY: all check check-long demo fuzz bench bad-inputs checkman install uninstall clean deps checkman
 all: $(O)/deps.ok $(O)/libgframe.a $(PROGS)
 
 # Headers we need and where they come from: install them when we can.
@@ -101,6 +101,9 @@ check: all $(TESTS)
 check-long: check
 	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f tests/long/*.sh
 	$(MAKE) -C pipelines PRESET=quick BIN=$(abspath $(BIN)) -j2
+
+bad-inputs: all
+	@bash mk/bad-inputs.sh $(abspath $(BIN))
 
 checkman: all
 	@sh mk/checkman.sh $(BIN) $(TOOLS)
