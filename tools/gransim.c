@@ -111,6 +111,14 @@ static double wall(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* A library error as text, with the system's reason when there is one. */
+static const char *why(int rc)
+{
+    static char buf[256];
+    snprintf(buf, sizeof buf, "%s%s%s", gf_strerror(rc), rc == GF_ESYS ? ": " : "", rc == GF_ESYS ? strerror(errno) : "");
+    return buf;
+}
+
 static const char *const type_name[GS_NTYPES] = {"sphere-sphere", "sphere-scatterer", "sphere-floor", "sphere-ceiling"};
 
 /* ---- parameters -------------------------------------------------------- */
@@ -539,7 +547,7 @@ static int write_checkpoint(run *r)
     if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, 4);
     if (!rc) rc = gf_writer_close(cw);
     else gf_writer_abandon(cw);
-    if (rc) gt_die("cannot write checkpoint %s: %s", tmp, gf_strerror(rc));
+    if (rc) gt_die("cannot write checkpoint %s: %s", tmp, why(rc));
     if (fsync(fd) || close(fd)) gt_die("cannot write checkpoint %s: %s", tmp, strerror(errno));
     /* keep the previous checkpoint until the new one is in place */
     unlink(prev);
@@ -657,7 +665,7 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
         if (!rc && r->sim.s.nsub) rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub);
         /* a continuation in a new file: its frames go on from the checkpoint */
     }
-    if (rc) gt_die("%s: %s", path, gf_strerror(rc));
+    if (rc) gt_die("%s: %s", path, why(rc));
     if (!strcmp(path, "-") && r->sim.s.nsub && (rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub)))
         gt_die("(stdout): %s", gf_strerror(rc));
     gf_scene_free(s);
@@ -675,7 +683,7 @@ static void write_frame(run *r)
         exit(GT_EXIT_OK);
     }
     if (rc == GF_ERANGE) gt_die("step %llu: a value beyond the quant encoding's range (use --encoding f64)", (unsigned long long)s->step);
-    if (rc) gt_die("%s: %s%s%s", r->output, gf_strerror(rc), rc == GF_ESYS ? ": " : "", rc == GF_ESYS ? strerror(errno) : "");
+    if (rc) gt_die("%s: %s", r->output, why(rc));
     r->frame_k++;
 }
 
@@ -912,7 +920,7 @@ int main(int argc, char **argv)
     }
     int rc = gf_writer_close(r.w);
     if (rc == GF_EPIPE) return GT_EXIT_OK;
-    if (rc) gt_die("%s: %s", r.output, gf_strerror(rc));
+    if (rc) gt_die("%s: %s", r.output, why(rc));
     /* fsync: EINVAL means a device such as /dev/null, nothing to make durable */
     if (r.out_fd != 1 && ((fsync(r.out_fd) && errno != EINVAL) || close(r.out_fd))) gt_die("%s: %s", r.output, strerror(errno));
     if (tty) fputc('\n', stderr);
