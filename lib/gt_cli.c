@@ -332,6 +332,14 @@ static void remove_pending(void)
     if (pending_tmp) unlink(pending_tmp);
 }
 
+static int isatty_path(const char *path)
+{
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
+    int t = fd >= 0 && isatty(fd);
+    if (fd >= 0) close(fd);
+    return t;
+}
+
 void gt_output_open(gt_output *out, const char *path, int binary)
 {
     memset(out, 0, sizeof *out);
@@ -343,9 +351,20 @@ void gt_output_open(gt_output *out, const char *path, int binary)
         return;
     }
     out->path = strdup(path);
+    if (!out->path) gt_die("out of memory");
+    /* A device or a fifo (/dev/null, a named pipe) is written as it is: a
+     * temporary file renamed over it would replace it. */
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (binary && isatty_path(path))
+            gt_usage("refusing to write a binary stream to a terminal (use -o FILE or a pipe)");
+        out->fd = open(path, O_WRONLY);
+        if (out->fd < 0) gt_die("cannot open %s: %s", path, strerror(errno));
+        return;
+    }
     size_t len = strlen(path) + 16;
     out->tmp = malloc(len);
-    if (!out->path || !out->tmp) gt_die("out of memory");
+    if (!out->tmp) gt_die("out of memory");
     snprintf(out->tmp, len, "%s.tmpXXXXXX", path);
     out->fd = mkstemp(out->tmp);
     if (out->fd < 0) gt_die("cannot create %s: %s", out->tmp, strerror(errno));
@@ -360,6 +379,13 @@ void gt_output_open(gt_output *out, const char *path, int binary)
 void gt_output_commit(gt_output *out)
 {
     if (!out->path) return;
+    if (!out->tmp) { /* a device, written in place */
+        if (close(out->fd)) gt_die("%s: %s", out->path, strerror(errno));
+        out->fd = -1;
+        free(out->path);
+        out->path = NULL;
+        return;
+    }
     if (fsync(out->fd) && errno != EINVAL) {
         int e = errno;
         gt_output_abort(out);
@@ -387,7 +413,7 @@ void gt_output_abort(gt_output *out)
 {
     if (!out->path) return;
     if (out->fd >= 0) close(out->fd);
-    unlink(out->tmp);
+    if (out->tmp) unlink(out->tmp);
     if (pending_tmp == out->tmp) pending_tmp = NULL;
     free(out->tmp);
     free(out->path);

@@ -317,6 +317,11 @@ sed 's/^# columns: .*/# columns: t id x/' t.txt > badcols2.txt
 [ $? -eq 1 ]
 ok $? "pack refuses an incomplete triple"
 
+# a device as output is written in place, never replaced by a renamed file
+"$G" cat -o /dev/null f64.gfr 2>/dev/null && "$G" dump -o /dev/null f64.gfr 2>/dev/null && [ -c /dev/null ] &&
+    [ -z "$(ls /dev | grep -F null.tmp)" ]
+ok $? "-o /dev/null writes to the device and leaves it a device"
+
 sh "$TOP/mk/checkman.sh" "$BIN" gframe >checkman.out 2>&1
 s=$?
 ok $s "checkman: the man page documents every option of every gframe command"
