@@ -112,7 +112,8 @@ demo: all
 	@sh mk/demo.sh $(BIN)
 
 # Fuzzing with libFuzzer (clang): the stream reader (every record type and
-# encoding; seeds are real streams) and the scene parser.  FUZZ_TIME seconds
+# encoding; seeds are real streams) and the scene parser; then, with AFL++
+# when installed, gframe pack's text parser and gransim's --scene files.  FUZZ_TIME seconds
 # each (default 60; the project's campaigns ran 1500).  New crashes are left
 # in build-fuzz/; copy them into tests/fuzz/crashes-TARGET/ to keep them as
 # regression tests (make check replays both directories).
@@ -128,6 +129,18 @@ fuzz:
 	  mkdir -p build-fuzz/corpus-$$t && cp tests/fuzz/corpus-$$t/* build-fuzz/corpus-$$t/; \
 	  (cd build-fuzz && ./fuzz_$$t -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 corpus-$$t) || exit 1; \
 	done
+	@# the command-line parsers (gframe pack's text, gransim --scene) with AFL++
+	@# (Debian afl++), out of process; crashes land in build-fuzz/afl-*/default/crashes
+	@if command -v afl-fuzz >/dev/null && command -v afl-clang-fast >/dev/null; then \
+	  $(MAKE) -s O=build-fuzz/afl CC=afl-clang-fast SANITIZE= CFLAGS="-O1 -g" \
+	    build-fuzz/afl/bin/gframe build-fuzz/afl/bin/gransim && \
+	  AFL_SKIP_CPUFREQ=1 AFL_I_DONT_CARE_ABOUT_MISSING_CRASHES=1 AFL_NO_UI=1 \
+	    afl-fuzz -V $(FUZZ_TIME) -m none -t 3000 -i tests/fuzz/corpus-pack -o build-fuzz/afl-pack -- \
+	    build-fuzz/afl/bin/gframe pack -o /dev/null @@ && \
+	  AFL_SKIP_CPUFREQ=1 AFL_I_DONT_CARE_ABOUT_MISSING_CRASHES=1 AFL_NO_UI=1 \
+	    afl-fuzz -V $(FUZZ_TIME) -m none -t 3000 -i tests/fuzz/corpus-scenefile -o build-fuzz/afl-scene -- \
+	    build-fuzz/afl/bin/gransim --n 1 --L 4 --transient 0 --time 0 --every 0.01 -q -o /dev/null --scene @@; \
+	else echo "make fuzz: afl++ not installed (apt-get install afl++): the command-line parsers were not fuzzed"; fi
 
 bench: all $(BENCHES)
 	@sh bench/run.sh $(BIN) $(O)/bench
