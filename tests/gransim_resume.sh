@@ -39,14 +39,6 @@
 
 BIN=${GRANULAR_BIN:-build/bin}
 case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
-# Under the sanitizers (make check SANITIZE=...) the kills land in other
-# windows of a 20x slower program, and one of them (a resumed run whose output
-# then fails to verify, about one trial in three there) is not understood
-# yet: the plain make check runs these trials; the sanitized one skips them.
-if [ -n "${GRANULAR_SANITIZED:-}" ]; then
-    echo "1..0 # skip kill-timing trials are run by the plain make check only"
-    exit 0
-fi
 S=$BIN/gransim
 G=$BIN/gframe
 M=$BIN/mksubstrate
@@ -289,9 +281,11 @@ cd .. || exit 1
 mkdir freq && cd freq || exit 1
 T2=0.02
 while :; do
-    rm -f a2.gfr ck2 ck2.*
+    # its own checkpoint: a ck2 left behind would be resumed (into a2.gfr)
+    # after a kill that lands before the first run below writes one
+    rm -f a2.gfr cka cka.*
     t0=$(now)
-    "$S" "${SCENE[@]}" --time $T2 --checkpoint-every 0.0002 -o a2.gfr --checkpoint ck2 2>a2.err
+    "$S" "${SCENE[@]}" --time $T2 --checkpoint-every 0.0002 -o a2.gfr --checkpoint cka 2>a2.err
     sa=$?
     W2=$(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.3f", b - a }')
     [ $sa -ne 0 ] && break
