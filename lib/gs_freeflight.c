@@ -22,16 +22,21 @@
 #include <math.h>
 
 #include "gs_sim.h"
+#include "gs_step.h"
 
 /* Time for a gap to close against a fall of b t + g t^2 / 2 (g >= 0). */
 static double fall_time(double gap, double b, double g)
 {
     if (gap <= 0) return 0;
-    if (g > 0) return 2 * gap / (b + sqrt(b * b + 2 * g * gap)); /* the positive root, stably */
+    if (g > 0) {
+        /* the positive root of g t^2/2 + b t = gap, without cancellation */
+        double q = sqrt(b * b + 2 * g * gap);
+        return b >= 0 ? 2 * gap / (b + q) : (q - b) / g;
+    }
     return b > 0 ? gap / b : INFINITY;
 }
 
-static double grain_free_time(const gs_sim *s, uint32_t i, double zf)
+double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf)
 {
     const gs_model *m = &s->m;
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
@@ -46,34 +51,128 @@ static double grain_free_time(const gs_sim *s, uint32_t i, double zf)
     if (s->s.nsub) {
         double tv = fall_time(h - m->rc_scat - eps, down, g);
         if (tv < t) {
-            /* per scatterer, the best of: the horizontal gap closed at |v_xy|,
-             * and the 3D gap closed at |v - v_floor| plus the fall */
+            /* Scatterer k, on the floor plane, is at r0 = x - X_k now.  The
+             * grain moves by v tau - g tau^2/2 z and the floor by at most
+             * A w tau, so |r(tau)| >= |r0 + v tau| - g tau^2/2 - A w tau >=
+             * r0 + (r0/|r0| . v) tau - g tau^2/2 - A w tau (Cauchy-Schwarz):
+             * a gap closed at A w - r^.v plus the fall, which a grain moving
+             * away closes slowly or never.  Horizontally, |d(tau)| >= d0 +
+             * (d^.v) tau.  Contact needs both gaps closed: the later of the
+             * two, for the earliest scatterer. */
             double vh = sqrt(v[0] * v[0] + v[1] * v[1]);
             double vr = sqrt(vh * vh + v[2] * v[2]) + aw, th = INFINITY;
             const gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
-            for (uint32_t q = 0; q < s->scat_count[i] && th > tv; q++) {
+            /* Every scatterer not listed is at least rc + skin_scat/2 away
+             * (the list holds those within rc + skin_scat of sref, and the
+             * grain is within skin_scat/2 of sref): bounded as one at that
+             * distance approached head-on, a bound that does not depend on
+             * when the list was made. */
+            double dc = m->rc_scat + 0.5 * s->skin_scat;
+            double gh = dc - m->rc_scat - eps, g3 = sqrt(dc * dc + h * h) - m->rc_scat - eps;
+            th = fmax(vh > 0 ? gh / vh : INFINITY, fall_time(g3, vr, g));
+            double rc = m->rc_scat;
+            for (uint32_t q = 0; q < s->scat_count[i]; q++) {
                 double dx = x[0] - list[q].x, dy = x[1] - list[q].y, dh2 = dx * dx + dy * dy;
-                double gh = sqrt(dh2) - m->rc_scat - eps, g3 = sqrt(dh2 + h * h) - m->rc_scat - eps;
-                double tq = gh <= 0 ? 0 : (vh > 0 ? gh / vh : INFINITY);
-                tq = fmax(tq, fall_time(g3, vr, g));
+                /* horizontally farther than rc + vh th: cannot beat th */
+                double reach = rc + vh * th;
+                if (dh2 >= reach * reach) continue;
+                double dh = sqrt(dh2), r3 = sqrt(dh2 + h * h);
+                double gq = dh - m->rc_scat - eps, g3q = r3 - m->rc_scat - eps;
+                double closing_h = -(dx * v[0] + dy * v[1]) / dh;
+                double tq = gq <= 0 ? 0 : (closing_h > 0 ? gq / closing_h : INFINITY);
+                if (tq >= th) continue;
+                double closing_3 = aw - (dx * v[0] + dy * v[1] + h * v[2]) / r3;
+                tq = fmax(tq, fall_time(g3q, closing_3, g));
                 if (tq < th) th = tq;
             }
             t = fmin(t, fmax(tv, th));
         }
     }
-    const double *pos = s->s.pos, *vel = s->s.vel;
+    return t;
+}
+
+/* Neighbour entry q of grain i: the separation d = x - xj less the image
+ * offset of the lists, and its length. */
+static double pair_sep(const gs_sim *s, uint32_t q, const double *x, const double *xj, double d[3])
+{
+    d[0] = x[0] - xj[0] - s->nbr_off[2 * q];
+    d[1] = x[1] - xj[1] - s->nbr_off[2 * q + 1];
+    d[2] = x[2] - xj[2];
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+/* Two grains in free flight move apart linearly (gravity cancels):
+ * |d + dv tau| >= |d| + (d^.dv) tau, a gap closed at -d^.dv or never. */
+static double free_pair_time(double gap, const double d[3], double r, const double *v, const double *vj)
+{
+    double closing = -(d[0] * (v[0] - vj[0]) + d[1] * (v[1] - vj[1]) + d[2] * (v[2] - vj[2])) / r;
+    return gap <= 0 ? 0 : (closing > 0 ? gap / closing : INFINITY);
+}
+
+double gs_free_time(const gs_sim *s, uint32_t i, double zf)
+{
+    const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
+    double t = gs_wall_free_time(s, i, zf), slack = 1e-9 * s->m.sigma;
     for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1] && t > 0; q++) {
         uint32_t j = s->nbr[q];
-        double d[3] = {x[0] - pos[3 * j], x[1] - pos[3 * j + 1], x[2] - pos[3 * j + 2]};
-        d[0] -= m->L * nearbyint(d[0] / m->L);
-        d[1] -= m->L * nearbyint(d[1] / m->L);
-        double dv[3] = {v[0] - vel[3 * j], v[1] - vel[3 * j + 1], v[2] - vel[3 * j + 2]};
-        double gap = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - m->sigma - eps;
-        double speed = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
-        double tq = gap <= 0 ? 0 : (speed > 0 ? gap / speed : INFINITY);
-        if (tq < t) t = tq;
+        double xj[3], vj[3], d[3];
+        gs_current(s, j, xj, vj);
+        double r = pair_sep(s, q, x, xj, d);
+        t = fmin(t, free_pair_time(r - s->m.sigma - slack, d, r, v, vj));
     }
     return t;
+}
+
+/* A neighbour that only meets plates and scatterers cannot speed up much.
+ * In the floor's frame (velocity u = v - v_floor z) its energy E = m u^2/2 +
+ * I w^2/2 + the elastic energy of its contacts only decreases, but for the
+ * work of gravity and of the frame's acceleration, at most m G |u| with G =
+ * g + A w^2: so d sqrt(2E/m)/dt <= G, and |v(t + tau)| <= S0 + A w + G tau
+ * with S0 = sqrt(2E/m) now.  A grain in free flight has |v(t + tau)| <= |v| +
+ * g tau.  So the gap closes by at most (S0 + A w + |v_i|) tau + (G + g)
+ * tau^2/2, whatever the neighbour's plate and scatterer contacts do; only a
+ * grain-grain contact (which wakes its neighbours) can break this.  S0 gets
+ * 5% of margin for the integrator's energy error (of order (dt/t_n)^2). */
+static double energy_free_time(const gs_sim *s, double gap, double speed_i, uint32_t j, const double *vj, double vzf)
+{
+    const gs_model *m = &s->m;
+    const double *wj = &s->s.omega[3 * (size_t)j];
+    double uz = vj[2] - vzf;
+    double e2 = vj[0] * vj[0] + vj[1] * vj[1] + uz * uz +
+                m->inertia / m->mass * (wj[0] * wj[0] + wj[1] * wj[1] + wj[2] * wj[2]);
+    if (s->touched[j]) e2 += 2 * s->eel[j] / m->mass;
+    double aw = m->amplitude * m->w, G = m->gravity + m->amplitude * m->w * m->w;
+    return fall_time(gap, 1.05 * sqrt(e2) + aw + speed_i, G + m->gravity);
+}
+
+/* The energy bound is taken when it promises at least this fraction of the
+ * exact one: it then survives the neighbours' plate and scatterer contacts,
+ * which wake grains that rely on the exact one (0.25 did the least work on
+ * the paper's scene: make bench). */
+#define GS_ENERGY_BOUND_MIN 0.25
+
+double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int *relies)
+{
+    const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
+    double tw = gs_wall_free_time(s, i, zf), tx = tw, te = tw;
+    double speed_i = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1] && te > 0; q++) {
+        uint32_t j = s->nbr[q];
+        if (s->sphere_touched[j]) return *relies = 0, 0.0;
+        double xj[3], vj[3], d[3];
+        gs_current(s, j, xj, vj);
+        double r = pair_sep(s, q, x, xj, d), gap = r - s->m.sigma - 1e-9 * s->m.sigma;
+        if (gap <= 0) return *relies = 0, 0.0;
+        double t_e = energy_free_time(s, gap, speed_i, j, vj, vzf);
+        te = fmin(te, t_e);
+        /* a touched neighbour changes course: only the energy bound holds */
+        tx = fmin(tx, s->touched[j] ? t_e : free_pair_time(gap, d, r, v, vj));
+    }
+    /* the exact bound holds only while the free neighbours stay free: the
+     * certificate then relies on them (a plate or scatterer contact of one
+     * wakes this grain); the energy bound does not */
+    if (te >= GS_ENERGY_BOUND_MIN * tx) return *relies = 0, te;
+    return *relies = 1, tx;
 }
 
 void gs_freeflight_update(gs_sim *s)
@@ -94,7 +193,7 @@ void gs_freeflight_update(gs_sim *s)
      * steps step+1 .. step+k are contact-free, with one step of margin. */
     for (uint32_t i = 0; i < n; i++) {
         if (ns[i] > step || s->touched[i]) continue;
-        double t = grain_free_time(s, i, zf);
+        double t = gs_free_time(s, i, zf);
         double k = floor(t / dt) - 1;
         if (k < 1) continue;
         if (k > 1e9) k = 1e9;

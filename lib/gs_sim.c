@@ -14,6 +14,7 @@
 
 #include "gs_contact.h"
 #include "gs_sim.h"
+#include "gs_step.h"
 
 static double wrap(double x, double L)
 {
@@ -32,13 +33,20 @@ int gs_sim_init(gs_sim *s)
 {
     uint32_t n = s->s.n, nsub = s->s.nsub;
     int bad = 0;
-    if (!(s->skin > 0)) s->skin = 0.1 * s->m.sigma;
+    /* skins: see gs_sim.h */
+    if (!(s->skin > 0)) s->skin = (s->jump ? GS_SKIN_JUMP : GS_SKIN_STEP) * s->m.sigma;
+    if (!s->jump) s->skin_scat = s->skin;
+    else if (!(s->skin_scat > 0)) s->skin_scat = GS_SKIN_SCAT_JUMP * s->m.sigma;
     s->force = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->torque = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->vstar = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->wstar = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->touched = xcalloc(n, 1, &bad);
+    s->sphere_touched = xcalloc(n, 1, &bad);
+    s->eel = xcalloc(n, sizeof(double), &bad);
+    s->relies = xcalloc(n, 1, &bad);
     s->ref = xcalloc(2 * (size_t)n, sizeof(double), &bad);
+    s->sref = xcalloc(2 * (size_t)n, sizeof(double), &bad);
     s->pair_start = xcalloc((size_t)n + 1, sizeof(uint32_t), &bad);
     s->scat_count = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
@@ -48,6 +56,13 @@ int gs_sim_init(gs_sim *s)
     s->prev_tlist = xcalloc(n, sizeof(uint32_t), &bad);
     s->busy = xcalloc(n, sizeof(uint32_t), &bad);
     s->mark = xcalloc(n, 1, &bad);
+    s->anchor = xcalloc(n, sizeof(uint64_t), &bad);
+    s->wake = xcalloc(n, sizeof(uint64_t), &bad);
+    s->act = xcalloc(n, sizeof(uint32_t), &bad);
+    s->heap = xcalloc(n, sizeof(uint32_t), &bad);
+    s->hpos = xcalloc(n, sizeof(uint32_t), &bad);
+    s->view_pos = xcalloc(3 * (size_t)n, sizeof(double), &bad);
+    s->view_vel = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->all_busy = 1;
     /* Grain cells at least as wide as the list range sigma + skin; with
      * fewer than 3 per side the stencil would see a cell twice: all pairs. */
@@ -57,7 +72,7 @@ int gs_sim_init(gs_sim *s)
     s->cell = s->nc ? L / s->nc : L;
     s->cell_start = xcalloc(s->nc ? (size_t)s->nc * s->nc : 1, sizeof(uint32_t), &bad);
     /* Scatterer grid: cells at least the list range rc + skin. */
-    s->ns = (int)floor(L / (s->m.rc_scat + s->skin));
+    s->ns = (int)floor(L / (s->m.rc_scat + s->skin_scat));
     if (s->ns < 3) s->ns = 1;
     s->scell = L / s->ns;
     size_t ncell = (size_t)s->ns * s->ns;
@@ -93,7 +108,11 @@ void gs_sim_free(gs_sim *s)
     free(s->vstar);
     free(s->wstar);
     free(s->touched);
+    free(s->sphere_touched);
+    free(s->eel);
+    free(s->relies);
     free(s->ref);
+    free(s->sref);
     free(s->pair_start);
     free(s->pair);
     free(s->scat_count);
@@ -102,11 +121,19 @@ void gs_sim_free(gs_sim *s)
     free(s->cell_next);
     free(s->nbr_start);
     free(s->nbr);
+    free(s->nbr_off);
     free(s->next_search);
     free(s->tlist);
     free(s->prev_tlist);
     free(s->busy);
     free(s->mark);
+    free(s->anchor);
+    free(s->wake);
+    free(s->act);
+    free(s->heap);
+    free(s->hpos);
+    free(s->view_pos);
+    free(s->view_vel);
     free(s->sgrid_start);
     free(s->sgrid_index);
 }
@@ -119,17 +146,12 @@ static int cmp_pair(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static int cmp_scat(const void *a, const void *b)
-{
-    uint32_t x = ((const gs_scat_entry *)a)->k, y = ((const gs_scat_entry *)b)->k;
-    return (x > y) - (x < y);
-}
-
+/* Lists are built from the horizontal positions saved in s->ref. */
 static int push_pair(gs_sim *s, size_t *np, uint32_t i, uint32_t j)
 {
-    const double *x = s->s.pos;
+    const double *x = s->ref;
     double L = s->m.L, rl = s->m.sigma + s->skin;
-    double dx = x[3 * i] - x[3 * j], dy = x[3 * i + 1] - x[3 * j + 1];
+    double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
     double ox = L * nearbyint(dx / L), oy = L * nearbyint(dy / L);
     dx -= ox;
     dy -= oy;
@@ -154,7 +176,7 @@ static int build_pairs(gs_sim *s)
     if (nc) {
         for (int c = 0; c < nc * nc; c++) s->cell_start[c] = UINT32_MAX;
         for (uint32_t i = n; i-- > 0;) {
-            int cx = (int)(wrap(s->s.pos[3 * i], s->m.L) / s->cell), cy = (int)(wrap(s->s.pos[3 * i + 1], s->m.L) / s->cell);
+            int cx = (int)(wrap(s->ref[2 * i], s->m.L) / s->cell), cy = (int)(wrap(s->ref[2 * i + 1], s->m.L) / s->cell);
             if (cx >= nc) cx = nc - 1;
             if (cy >= nc) cy = nc - 1;
             uint32_t c = (uint32_t)(cy * nc + cx);
@@ -168,7 +190,7 @@ static int build_pairs(gs_sim *s)
             for (uint32_t j = i + 1; j < n; j++)
                 if (push_pair(s, &np, i, j)) return -1;
         } else {
-            int cx = (int)(wrap(s->s.pos[3 * i], s->m.L) / s->cell), cy = (int)(wrap(s->s.pos[3 * i + 1], s->m.L) / s->cell);
+            int cx = (int)(wrap(s->ref[2 * i], s->m.L) / s->cell), cy = (int)(wrap(s->ref[2 * i + 1], s->m.L) / s->cell);
             if (cx >= nc) cx = nc - 1;
             if (cy >= nc) cy = nc - 1;
             for (int dy = -1; dy <= 1; dy++)
@@ -185,12 +207,13 @@ static int build_pairs(gs_sim *s)
     return 0;
 }
 
-/* Scatterers within rc + skin of grain i, horizontally. 1: list full. */
+/* Scatterers within rc + skin_scat of grain i's sref, horizontally.
+ * 1: list full. */
 static int build_scat_one(gs_sim *s, uint32_t i)
 {
     const gs_model *m = &s->m;
-    double L = m->L, rl = m->rc_scat + s->skin;
-    double xi = s->s.pos[3 * i], yi = s->s.pos[3 * i + 1];
+    double L = m->L, rl = m->rc_scat + s->skin_scat;
+    double xi = s->sref[2 * i], yi = s->sref[2 * i + 1];
     double xw = wrap(xi, L), yw = wrap(yi, L);
     int ns = s->ns;
     int cx = (int)(xw / s->scell), cy = (int)(yw / s->scell);
@@ -216,43 +239,69 @@ static int build_scat_one(gs_sim *s, uint32_t i)
                 list[cnt++] = (gs_scat_entry){k, X, Y};
             }
         }
-    if (cnt > 1) qsort(list, cnt, sizeof *list, cmp_scat);
+    /* by index, so that forces are summed in a fixed order (insertion:
+     * lists are short) */
+    for (uint32_t q = 1; q < cnt; q++) {
+        gs_scat_entry e = list[q];
+        uint32_t p = q;
+        while (p > 0 && list[p - 1].k > e.k) list[p] = list[p - 1], p--;
+        list[p] = e;
+    }
     s->scat_count[i] = cnt;
     return 0;
 }
 
-int gs_sim_build_lists(gs_sim *s)
+/* Every scatterer list, from sref, growing the storage until they fit. */
+static int build_scat_all(gs_sim *s)
 {
     uint32_t n = s->s.n;
-    if (build_pairs(s)) return -1;
-    if (s->s.nsub) {
-        for (;;) {
-            if (!s->scat_cap) {
-                s->scat_cap = 16;
-                s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
-                if (!s->scat) return -1;
-            }
-            int full = 0;
-            for (uint32_t i = 0; i < n && !full; i++) full = build_scat_one(s, i);
-            if (!full) break;
-            /* storage that can overflow grows and retries */
-            s->scat_cap *= 2;
-            free(s->scat);
+    if (!s->s.nsub) return 0;
+    for (;;) {
+        if (!s->scat_cap) {
+            s->scat_cap = 16;
             s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
             if (!s->scat) return -1;
         }
+        int full = 0;
+        for (uint32_t i = 0; i < n && !full; i++) full = build_scat_one(s, i);
+        if (!full) return 0;
+        /* storage that can overflow grows and retries */
+        s->scat_cap *= 2;
+        free(s->scat);
+        s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
+        if (!s->scat) return -1;
     }
-    for (uint32_t i = 0; i < n; i++) {
-        s->ref[2 * i] = s->s.pos[3 * i];
-        s->ref[2 * i + 1] = s->s.pos[3 * i + 1];
+}
+
+int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n)
+{
+    if (!s->s.nsub) return 0;
+    double lim = 0.25 * s->skin_scat * s->skin_scat;
+    for (uint32_t q = 0; q < n; q++) {
+        uint32_t i = list[q];
+        double dx = s->s.pos[3 * i] - s->sref[2 * i], dy = s->s.pos[3 * i + 1] - s->sref[2 * i + 1];
+        if (dx * dx + dy * dy <= lim) continue;
+        s->sref[2 * i] = s->s.pos[3 * i];
+        s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
+        if (build_scat_one(s, i) && build_scat_all(s)) return -1;
+        s->scat_refreshes++;
     }
+    return 0;
+}
+
+static int build_from_ref(gs_sim *s)
+{
+    uint32_t n = s->s.n;
+    if (build_pairs(s) || build_scat_all(s)) return -1;
     /* both directions, for the free-flight certificates */
     size_t np = s->pair_start[n];
     if (2 * np > s->nbr_cap) {
         free(s->nbr);
+        free(s->nbr_off);
         s->nbr_cap = 2 * np + 64;
         s->nbr = malloc(s->nbr_cap * sizeof *s->nbr);
-        if (!s->nbr) return -1;
+        s->nbr_off = malloc(2 * s->nbr_cap * sizeof *s->nbr_off);
+        if (!s->nbr || !s->nbr_off) return -1;
     }
     memset(s->nbr_start, 0, ((size_t)n + 2) * sizeof(uint32_t));
     for (uint32_t i = 0; i < n; i++)
@@ -263,9 +312,31 @@ int gs_sim_build_lists(gs_sim *s)
     for (uint32_t i = 0; i < n; i++) s->nbr_start[i + 2] += s->nbr_start[i + 1];
     for (uint32_t i = 0; i < n; i++)
         for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++) {
-            s->nbr[s->nbr_start[i + 1]++] = s->pair[q].j;
-            s->nbr[s->nbr_start[s->pair[q].j + 1]++] = i;
+            const gs_pair_entry *e = &s->pair[q];
+            uint32_t a = s->nbr_start[i + 1]++, b = s->nbr_start[e->j + 1]++;
+            s->nbr[a] = e->j;
+            s->nbr_off[2 * a] = e->ox;
+            s->nbr_off[2 * a + 1] = e->oy;
+            s->nbr[b] = i;
+            s->nbr_off[2 * b] = -e->ox;
+            s->nbr_off[2 * b + 1] = -e->oy;
         }
+    return 0;
+}
+
+int gs_sim_restore_lists(gs_sim *s)
+{
+    return build_from_ref(s);
+}
+
+int gs_sim_build_lists(gs_sim *s)
+{
+    uint32_t n = s->s.n;
+    for (uint32_t i = 0; i < n; i++) {
+        s->ref[2 * i] = s->sref[2 * i] = s->s.pos[3 * i];
+        s->ref[2 * i + 1] = s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
+    }
+    if (build_from_ref(s)) return -1;
     /* new lists: every certificate was made against the old ones */
     memset(s->next_search, 0, n * sizeof(uint64_t));
     s->rebuilds++;
@@ -284,13 +355,29 @@ static int lists_stale(const gs_sim *s)
     return 0;
 }
 
+int gs_lists_stale_among(const gs_sim *s, const uint32_t *list, uint32_t n)
+{
+    double lim = 0.25 * s->skin * s->skin;
+    for (uint32_t q = 0; q < n; q++) {
+        uint32_t i = list[q];
+        double dx = s->s.pos[3 * i] - s->ref[2 * i], dy = s->s.pos[3 * i + 1] - s->ref[2 * i + 1];
+        if (dx * dx + dy * dy > lim) return 1;
+    }
+    return 0;
+}
+
 /* Record a contact for the counters and the overlap guard. */
 static int note(gs_sim *s, int type, double xi, uint32_t i, uint32_t j)
 {
     s->c.contacts[type]++;
     if (xi > s->c.max_overlap[type]) s->c.max_overlap[type] = xi;
-    if (!s->touched[i]) s->touched[i] = 1, s->tlist[s->ntouched++] = i;
-    if (type == GS_SPHERE && !s->touched[j]) s->touched[j] = 1, s->tlist[s->ntouched++] = j;
+    if (!s->touched[i]) s->touched[i] = 1, s->eel[i] = 0, s->tlist[s->ntouched++] = i;
+    if (type == GS_SPHERE) {
+        if (!s->touched[j]) s->touched[j] = 1, s->eel[j] = 0, s->tlist[s->ntouched++] = j;
+        s->sphere_touched[i] = s->sphere_touched[j] = 1;
+    } else {
+        s->eel[i] += 0.5 * s->m.kappa[type] * xi * xi; /* for the jump integrator's energy bound */
+    }
     if (xi > s->max_overlap_frac * s->m.sigma && !s->fail.code) {
         s->fail = (gs_failure){GS_EOVERLAP, s->s.step, i, j, type, xi};
         return 1;
@@ -298,7 +385,7 @@ static int note(gs_sim *s, int type, double xi, uint32_t i, uint32_t j)
     return 0;
 }
 
-static void pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
+void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
 {
     const gs_model *m = &s->m;
     const double *x = s->s.pos;
@@ -336,12 +423,12 @@ static void grain_pairs(gs_sim *s)
     for (uint32_t i = 0; i < s->s.n; i++) {
         if (ns[i] > step) continue;
         for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++)
-            if (ns[s->pair[q].j] <= step) pair(s, i, &s->pair[q]);
+            if (ns[s->pair[q].j] <= step) gs_pair(s, i, &s->pair[q]);
     }
 }
 
 /* Contacts of grain i with the floor, the ceiling and the scatterers. */
-static void walls(gs_sim *s, uint32_t i, double zf, double vzf)
+void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
 {
     const gs_model *m = &s->m;
     const double *x = &s->s.pos[3 * i], *v = &s->vstar[3 * i], *w = &s->wstar[3 * i];
@@ -379,23 +466,28 @@ static void walls(gs_sim *s, uint32_t i, double zf, double vzf)
     }
 }
 
+/* Forces and torques are zero except where the last step touched (correct()
+ * cleared those); the touched flags are cleared by the list. */
+void gs_touched_reset(gs_sim *s)
+{
+    for (uint32_t q = 0; q < s->ntouched; q++) s->touched[s->tlist[q]] = s->sphere_touched[s->tlist[q]] = 0;
+    memcpy(s->prev_tlist, s->tlist, s->ntouched * sizeof(uint32_t));
+    s->nprev = s->ntouched;
+    s->ntouched = 0;
+}
+
 /* Forces and torques at time t from positions s->s.pos and predicted
  * velocities vstar, wstar. */
 static void forces(gs_sim *s, double t)
 {
     uint32_t n = s->s.n;
     const gs_model *m = &s->m;
-    /* forces and torques are zero except where the last step touched
-     * (correct() cleared those); the touched flags are cleared by the list */
-    for (uint32_t q = 0; q < s->ntouched; q++) s->touched[s->tlist[q]] = 0;
-    memcpy(s->prev_tlist, s->tlist, s->ntouched * sizeof(uint32_t));
-    s->nprev = s->ntouched;
-    s->ntouched = 0;
+    gs_touched_reset(s);
     double zf = gs_floor_z(m, t), vzf = gs_floor_vz(m, t);
     uint64_t step = s->s.step, searched = 0;
     for (uint32_t i = 0; i < n; i++)
         if (s->next_search[i] <= step) {
-            walls(s, i, zf, vzf);
+            gs_walls(s, i, zf, vzf);
             searched++;
         }
     s->c.grain_steps_searched += searched;
@@ -428,6 +520,10 @@ int gs_sim_prime(gs_sim *s)
     memset(s->force, 0, 3 * (size_t)n * sizeof(double));
     memset(s->torque, 0, 3 * (size_t)n * sizeof(double));
     s->all_busy = 1;
+    if (s->jump) { /* everyone awake */
+        memset(s->wake, 0, n * sizeof(uint64_t));
+        gs_jump_restore(s);
+    }
     s->c.grain_steps_in_contact = s->c.grain_steps = s->c.grain_steps_searched = 0;
     memset(s->c.contacts, 0, sizeof s->c.contacts);
     return GS_OK;
@@ -502,8 +598,21 @@ static void correct(gs_sim *s)
     s->all_busy = 0;
 }
 
+/* Only a contact can make a force non-finite: check the touched grains. */
+void gs_check_finite(gs_sim *s)
+{
+    const double *a = s->s.acc, *w = s->s.omega;
+    for (uint32_t q = 0; q < s->ntouched && !s->fail.code; q++) {
+        uint32_t i = s->tlist[q];
+        if (!isfinite(a[3 * i]) || !isfinite(a[3 * i + 1]) || !isfinite(a[3 * i + 2]) || !isfinite(w[3 * i]) ||
+            !isfinite(w[3 * i + 1]) || !isfinite(w[3 * i + 2]))
+            s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
+    }
+}
+
 int gs_sim_step(gs_sim *s)
 {
+    if (s->jump) return gs_jump_step(s);
     move_predict(s);
     s->s.step++;
     if (lists_stale(s) && gs_sim_build_lists(s)) {
@@ -512,33 +621,41 @@ int gs_sim_step(gs_sim *s)
     }
     forces(s, (double)s->s.step * s->m.dt);
     correct(s);
-    const double *a = s->s.acc, *w = s->s.omega;
-    /* only a contact can make a force non-finite: check the touched grains */
-    for (uint32_t q = 0; q < s->ntouched && !s->fail.code; q++) {
-        uint32_t i = s->tlist[q];
-        if (!isfinite(a[3 * i]) || !isfinite(a[3 * i + 1]) || !isfinite(a[3 * i + 2]) || !isfinite(w[3 * i]) ||
-            !isfinite(w[3 * i + 1]) || !isfinite(w[3 * i + 2]))
-            s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
-    }
+    gs_check_finite(s);
     if (s->skip) gs_freeflight_update(s);
     s->c.steps++;
     return s->fail.code;
 }
 
+void gs_sim_view(gs_sim *s, const double **pos, const double **vel)
+{
+    uint32_t n = s->s.n;
+    if (!s->jump || s->nheap == 0) {
+        *pos = s->s.pos;
+        *vel = s->s.vel;
+        return;
+    }
+    for (uint32_t i = 0; i < n; i++) gs_current(s, i, &s->view_pos[3 * (size_t)i], &s->view_vel[3 * (size_t)i]);
+    *pos = s->view_pos;
+    *vel = s->view_vel;
+}
+
 double gs_sim_energy(gs_sim *s)
 {
     const gs_model *m = &s->m;
+    const double *pos, *vel;
+    gs_sim_view(s, &pos, &vel);
     double e = 0;
     for (uint32_t i = 0; i < s->s.n; i++) {
-        const double *v = &s->s.vel[3 * i], *w = &s->s.omega[3 * i];
+        const double *v = &vel[3 * i], *w = &s->s.omega[3 * i];
         e += 0.5 * m->mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         e += 0.5 * m->inertia * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-        e += m->mass * m->gravity * s->s.pos[3 * i + 2];
+        e += m->mass * m->gravity * pos[3 * i + 2];
     }
     /* elastic energy of grain-grain overlaps (walls are still in energy tests) */
     for (uint32_t i = 0; i < s->s.n; i++)
         for (uint32_t j = i + 1; j < s->s.n; j++) {
-            const double *x = s->s.pos;
+            const double *x = pos;
             double d[3] = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
             d[0] -= m->L * nearbyint(d[0] / m->L);
             d[1] -= m->L * nearbyint(d[1] / m->L);
@@ -547,7 +664,7 @@ double gs_sim_energy(gs_sim *s)
         }
     double zf = gs_floor_z(m, (double)s->s.step * m->dt);
     for (uint32_t i = 0; i < s->s.n; i++) {
-        const double *x = &s->s.pos[3 * i];
+        const double *x = &pos[3 * i];
         double h = x[2] - zf, hc = zf + m->gap - x[2];
         if (h < m->radius) e += 0.5 * m->kappa[GS_FLOOR] * (m->radius - h) * (m->radius - h);
         if (hc < m->radius) e += 0.5 * m->kappa[GS_CEILING] * (m->radius - hc) * (m->radius - hc);

@@ -55,16 +55,28 @@ typedef struct {
     double x, y;   /* scatterer centre in grain i's unwrapped frame */
 } gs_scat_entry;
 
+/* List skins, in units of sigma.  The step integrators (plain, skip) look
+ * at every listed candidate of every grain each step: a thin skin.  The jump
+ * integrator looks only at awake grains, but a rebuild of the pair lists
+ * wakes every grain: a thick skin for pairs (few at these densities), and
+ * per-grain scatterer lists refreshed on their own with a thin one. */
+#define GS_SKIN_STEP 0.1
+#define GS_SKIN_JUMP 0.5
+#define GS_SKIN_SCAT_JUMP 0.05
+
 typedef struct {
     gs_model m;
     gs_state s;
     gs_counters c;
     gs_failure fail;
     double max_overlap_frac; /* stop when xi > this * sigma */
-    double skin;             /* cm; 0 means the default */
+    double skin;             /* pair lists, cm; 0 means the default */
+    double skin_scat;        /* scatterer lists, cm; 0 means the default */
     /* work arrays */
     double *force, *torque, *vstar, *wstar; /* 3 n */
     unsigned char *touched;                 /* per grain, this step */
+    unsigned char *sphere_touched;          /* ... by another grain */
+    double *eel;                            /* elastic energy of a touched grain's plate and scatterer contacts */
     /* Grains whose accelerations may differ from free flight's (0, 0, -g) and
      * zero spin acceleration: touched this step or the one before.  Every
      * other grain has zero force and torque, a = (0, 0, -g), alpha = 0 and
@@ -76,6 +88,8 @@ typedef struct {
     int all_busy;                           /* the next step treats every grain as busy */
     /* neighbour lists */
     double *ref;                  /* 2 n: horizontal positions at the last build */
+    double *sref;                 /* 2 n: the same for each grain's scatterer list */
+    uint64_t scat_refreshes;      /* scatterer lists rebuilt one by one */
     uint32_t *pair_start;         /* n + 1, CSR into pair */
     gs_pair_entry *pair;
     size_t pair_cap;
@@ -84,6 +98,7 @@ typedef struct {
     uint32_t scat_cap;
     uint64_t rebuilds;
     uint32_t *nbr_start, *nbr;    /* both directions of the pair list (n + 1, CSR) */
+    double *nbr_off;              /* 2 per nbr entry: the image offset, as in gs_pair_entry */
     size_t nbr_cap;
     /* free-flight skipping (gs_freeflight.c): grain i provably touches
      * nothing before step next_search[i], so its contact search is skipped
@@ -91,6 +106,21 @@ typedef struct {
      * step, so results are bit-identical to searching everything */
     int skip;
     uint64_t *next_search;
+    /* free flight in closed form (gs_jump.c): a grain certified free is put
+     * to sleep.  Its pos and vel then hold its state at step anchor[i] (acc is
+     * (0, 0, -g), alpha 0, omega constant) and it is not stepped until step
+     * wake[i], when its state is computed from the anchor exactly
+     * (gs_flight) and it is stepped again; wake[i] = 0 means awake.  The awake
+     * grains are act[0..nact), in index order at the start of each step, so
+     * that forces are summed in a fixed order.  Sleepers wait in a heap by
+     * wake step. */
+    int jump;
+    uint64_t *anchor, *wake;
+    unsigned char *relies;        /* a sleeper's certificate assumed its free neighbours stay free */
+    uint32_t *act, nact;
+    int act_sorted;
+    uint32_t *heap, *hpos, nheap; /* hpos[i]: i's place in heap, UINT32_MAX if none */
+    double *view_pos, *view_vel;  /* gs_sim_view's output, 3 n each */
     /* cell grid for building grain lists */
     int nc;                       /* cells per side, 0 = all pairs */
     double cell;
@@ -117,6 +147,21 @@ int gs_sim_build_lists(gs_sim *s);
 int gs_sim_step(gs_sim *s);
 /* After a step: refresh the free-flight certificates (gs_freeflight.c). */
 void gs_freeflight_update(gs_sim *s);
+
+/* The step of the jump integrator (gs_jump.c; gs_sim_step calls it when
+ * s->jump is set). */
+int gs_jump_step(gs_sim *s);
+/* Rebuild the jump integrator's queue and awake list from wake[] (after a
+ * checkpoint was restored). */
+void gs_jump_restore(gs_sim *s);
+/* Positions and velocities of every grain at the current step, sleepers
+ * included (spins are s->s.omega: constant in free flight).  The arrays stay
+ * valid until the next step or call. */
+void gs_sim_view(gs_sim *s, const double **pos, const double **vel);
+/* Rebuild the neighbour lists from the positions saved at their last build
+ * (s->ref), as they were then: a resumed jump run must go on with the same
+ * lists, since its rounding depends on when they are rebuilt.  0, or -1. */
+int gs_sim_restore_lists(gs_sim *s);
 
 /* Total mechanical energy (kinetic, rotational, gravitational, and the elastic
  * energy in current overlaps), for tests and diagnostics. */

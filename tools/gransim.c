@@ -72,7 +72,7 @@ static const gt_param params[] = {
     {"checkpoint-every", GT_NUM, "0", "s", "simulated time between checkpoints (0: only on SIGINT/SIGTERM)", 0},
     {"resume", GT_STR, NULL, "", "continue the run saved in this checkpoint", 0},
     {"quiet", GT_FLAG, NULL, "", "no start-up report, progress line or summary", 'q'},
-    {"integrator", GT_STR, "skip", "", "skip: no contact search for grains provably in free flight (same results); plain: search every grain every step", 0},
+    {"integrator", GT_STR, "jump", "", "jump: grains provably in free flight advanced in closed form (equal to plain up to rounding); skip: their contact search skipped, each step still taken (the same bits as plain); plain: every grain searched every step", 0},
     {NULL}};
 #define FIRST_IO_PARAM "output"
 
@@ -295,6 +295,14 @@ static void resolve(run *r, const gt_opts *o)
     put_num(r, "mu-floor", m->mu[GS_FLOOR]);
     put_num(r, "mu-ceiling", m->mu[GS_CEILING]);
     put_str(r, "friction", fr);
+    /* jump rounds differently from plain and skip (which give the same bits):
+     * a resumed run must go on with the same integrator */
+    const char *integ = gt_str(o, "integrator");
+    if (strcmp(integ, "jump") && strcmp(integ, "skip") && strcmp(integ, "plain"))
+        gt_usage("--integrator: 'jump', 'skip' or 'plain', not '%s'", integ);
+    r->sim.jump = !strcmp(integ, "jump");
+    r->sim.skip = !strcmp(integ, "skip");
+    put_str(r, "integrator", integ);
     put_num(r, "gravity", m->gravity);
     put_num(r, "dt", m->dt);
     put_num(r, "transient", r->transient);
@@ -525,10 +533,29 @@ static int write_checkpoint(run *r)
     /* the cadence, so that a resumed run goes on checkpointing as often */
     unsigned char everyb[8];
     put_le_doubles(everyb, &r->ckpt_every, 1);
-    gf_item items[4] = {{"state", state, 5 * m * 8},
+    /* the jump integrator: who sleeps since when until when, where the
+     * lists were built, and which certificates rely on free neighbours (the
+     * state holds sleepers' anchors) */
+    unsigned char *flight = NULL;
+    size_t flight_len = 0;
+    if (r->sim.jump) {
+        flight_len = (size_t)s->n * 49;
+        flight = malloc(flight_len);
+        if (!flight) gt_die("out of memory");
+        for (uint32_t i = 0; i < s->n; i++)
+            for (int b = 0; b < 8; b++) {
+                flight[16 * (size_t)i + b] = (unsigned char)(r->sim.anchor[i] >> (8 * b));
+                flight[16 * (size_t)i + 8 + b] = (unsigned char)(r->sim.wake[i] >> (8 * b));
+            }
+        put_le_doubles(flight + 16 * (size_t)s->n, r->sim.ref, 2 * (size_t)s->n);
+        put_le_doubles(flight + 32 * (size_t)s->n, r->sim.sref, 2 * (size_t)s->n);
+        memcpy(flight + 48 * (size_t)s->n, r->sim.relies, s->n);
+    }
+    gf_item items[5] = {{"state", state, 5 * m * 8},
                         {"meta", metab, sizeof metab},
                         {"output", outname, strlen(outname)},
-                        {"checkpoint-every", everyb, sizeof everyb}};
+                        {"checkpoint-every", everyb, sizeof everyb},
+                        {"flight", flight, flight_len}};
 
     size_t len = strlen(r->checkpoint) + 16;
     char *tmp = malloc(len), *prev = malloc(len);
@@ -544,7 +571,7 @@ static int write_checkpoint(run *r)
     gf_writer *cw;
     rc = gf_writer_open(&cw, fd, tmp, r->scene, &co);
     if (!rc && s->nsub) rc = gf_writer_put_substrate(cw, s->nsub, s->sub);
-    if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, 4);
+    if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, r->sim.jump ? 5 : 4);
     if (!rc) rc = gf_writer_close(cw);
     else gf_writer_abandon(cw);
     if (rc) gt_die("cannot write checkpoint %s: %s", tmp, why(rc));
@@ -556,6 +583,7 @@ static int write_checkpoint(run *r)
     free(tmp);
     free(prev);
     free(state);
+    free(flight);
     return flushed;
 }
 
@@ -564,6 +592,8 @@ static int write_checkpoint(run *r)
 typedef struct {
     unsigned char *state;
     size_t state_len;
+    unsigned char *flight; /* the jump integrator's item */
+    size_t flight_len;
     uint64_t meta[M_COUNT];
     char *output;
     gf_scene *scene;
@@ -613,6 +643,11 @@ static void read_checkpoint(const char *path, checkpoint *ck)
                 const unsigned char *p = it[i].data;
                 for (int k = 0; k < M_COUNT; k++)
                     for (int b = 7; b >= 0; b--) ck->meta[k] = (ck->meta[k] << 8) | p[8 * k + b];
+            } else if (!strcmp(it[i].name, "flight")) {
+                ck->flight = malloc(it[i].size + 1);
+                if (!ck->flight) gt_die("out of memory");
+                memcpy(ck->flight, it[i].data, it[i].size);
+                ck->flight_len = it[i].size;
             } else if (!strcmp(it[i].name, "output")) {
                 ck->output = strndup(it[i].data, it[i].size);
             } else if (!strcmp(it[i].name, "checkpoint-every") && it[i].size == 8) {
@@ -674,8 +709,10 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
 static void write_frame(run *r)
 {
     gs_state *s = &r->sim.s;
+    const double *pos, *vel;
+    gs_sim_view(&r->sim, &pos, &vel);
     gf_frame f = {.time = (double)s->step * r->sim.m.dt, .step = s->step, .n = s->n, .fields = r->fields,
-                  .data = {s->pos, s->vel, s->omega}};
+                  .data = {(double *)pos, (double *)vel, s->omega}}; /* only read */
     int rc = gf_writer_put_frame(r->w, &f);
     if (rc == GF_EPIPE) {
         /* our reader went away: keep what we can, end quietly */
@@ -735,6 +772,8 @@ static void report_end(const run *r, double elapsed)
     double gs = (double)(c->grain_steps ? c->grain_steps : 1);
     gt_warn("grain-steps with a contact: %.4f %%; searched for contacts: %.3f %%",
             100.0 * (double)c->grain_steps_in_contact / gs, 100.0 * (double)c->grain_steps_searched / gs);
+    gt_warn("neighbour lists built %llu times, every %.0f steps on average; %llu scatterer lists rebuilt alone", (unsigned long long)r->sim.rebuilds,
+            (double)c->steps / (double)(r->sim.rebuilds ? r->sim.rebuilds : 1), (unsigned long long)r->sim.scat_refreshes);
 }
 
 static void fail_report(run *r)
@@ -844,9 +883,6 @@ int main(int argc, char **argv)
         }
     }
     r.quiet = gt_flag(&o, "quiet");
-    const char *integ = gt_str(&o, "integrator");
-    if (strcmp(integ, "skip") && strcmp(integ, "plain")) gt_usage("--integrator: 'skip' or 'plain', not '%s'", integ);
-    r.sim.skip = !strcmp(integ, "skip");
     r.checkpoint = gt_str(&o, "checkpoint");
     r.output = gt_str(&o, "output");
     if (ckp && !gt_given(&o, "output")) r.output = ck.output;
@@ -875,7 +911,26 @@ int main(int argc, char **argv)
             r.sim.c.contacts[k] = ck.meta[M_C0 + k];
             memcpy(&r.sim.c.max_overlap[k], &ck.meta[M_O0 + k], 8);
         }
-        if (gs_sim_build_lists(&r.sim)) gt_die("out of memory");
+        if (r.sim.jump) {
+            if (ck.flight_len != (size_t)s->n * 49)
+                gt_die("%s: checkpoint has no free-flight state for %u grains", gt_str(&o, "resume"), s->n);
+            for (uint32_t i = 0; i < s->n; i++) {
+                r.sim.anchor[i] = r.sim.wake[i] = 0;
+                for (int b = 7; b >= 0; b--) {
+                    r.sim.anchor[i] = (r.sim.anchor[i] << 8) | ck.flight[16 * (size_t)i + b];
+                    r.sim.wake[i] = (r.sim.wake[i] << 8) | ck.flight[16 * (size_t)i + 8 + b];
+                }
+                if (r.sim.wake[i] && (r.sim.wake[i] <= s->step || r.sim.anchor[i] > s->step))
+                    gt_die("%s: checkpoint's free-flight state is inconsistent", gt_str(&o, "resume"));
+            }
+            get_le_doubles(r.sim.ref, ck.flight + 16 * (size_t)s->n, 2 * (size_t)s->n);
+            get_le_doubles(r.sim.sref, ck.flight + 32 * (size_t)s->n, 2 * (size_t)s->n);
+            memcpy(r.sim.relies, ck.flight + 48 * (size_t)s->n, s->n);
+            if (gs_sim_restore_lists(&r.sim)) gt_die("out of memory");
+            gs_jump_restore(&r.sim);
+        } else if (gs_sim_build_lists(&r.sim)) {
+            gt_die("out of memory");
+        }
     } else if (gs_sim_prime(&r.sim)) {
         gt_die("out of memory");
     }

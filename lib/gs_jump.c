@@ -1,0 +1,265 @@
+/* gs_jump.c -- the jump integrator: grains in free flight are not stepped at
+ * all, but advanced in closed form over the steps their certificate covers.
+ *
+ * Between contacts the step's recurrence (gs_sim.h) with a = (0, 0, -g) is
+ * solved exactly by x0 + v0 tau - g tau^2 / 2 on the same time grid
+ * (gs_flight), so a sleeping grain costs nothing per step: only the grains
+ * in or near a contact (the awake ones) are moved, searched and corrected.
+ * A grain goes to sleep when its certificate (gs_freeflight.c) promises at
+ * least one free step, for as many steps as it promises, and no longer than
+ * it takes to move skin/2 from where the lists were built (so the lists stay
+ * valid without looking at it).  It is woken
+ *   - when its certificate runs out: its state one step before is computed
+ *     from the anchor, and the step moves and searches it as any grain;
+ *   - when a neighbour is touched (the certificate counted on that
+ *     neighbour's free flight): its state now is computed, and it is
+ *     searched from the next step on;
+ *   - when the lists are rebuilt, with every other grain.
+ * The result differs from the plain integrator's only by rounding: the
+ * closed form rounds differently from step-by-step sums.  Everything here
+ * depends only on the state, the lists and wake[] (checkpointed), never on
+ * the order of the queue, so a resumed run gives the same bits.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gs_sim.h"
+#include "gs_step.h"
+
+/* ---- the queue of sleepers: a binary heap by wake step, indexed ---------- */
+
+static void heap_swap(gs_sim *s, uint32_t a, uint32_t b)
+{
+    uint32_t i = s->heap[a], j = s->heap[b];
+    s->heap[a] = j;
+    s->heap[b] = i;
+    s->hpos[j] = a;
+    s->hpos[i] = b;
+}
+
+static void heap_up(gs_sim *s, uint32_t p)
+{
+    while (p > 0) {
+        uint32_t up = (p - 1) / 2;
+        if (s->wake[s->heap[up]] <= s->wake[s->heap[p]]) break;
+        heap_swap(s, up, p);
+        p = up;
+    }
+}
+
+static void heap_down(gs_sim *s, uint32_t p)
+{
+    for (;;) {
+        uint32_t l = 2 * p + 1, r = l + 1, m = p;
+        if (l < s->nheap && s->wake[s->heap[l]] < s->wake[s->heap[m]]) m = l;
+        if (r < s->nheap && s->wake[s->heap[r]] < s->wake[s->heap[m]]) m = r;
+        if (m == p) break;
+        heap_swap(s, m, p);
+        p = m;
+    }
+}
+
+static void heap_push(gs_sim *s, uint32_t i)
+{
+    s->heap[s->nheap] = i;
+    s->hpos[i] = s->nheap++;
+    heap_up(s, s->hpos[i]);
+}
+
+static void heap_remove(gs_sim *s, uint32_t i)
+{
+    uint32_t p = s->hpos[i], last = --s->nheap;
+    s->hpos[i] = UINT32_MAX;
+    if (p == last) return;
+    uint32_t e = s->heap[last];
+    s->heap[p] = e;
+    s->hpos[e] = p;
+    heap_down(s, p);
+    heap_up(s, s->hpos[e]);
+}
+
+/* ---- sleeping and waking -------------------------------------------------- */
+
+/* Wake grain i with its state at the current step. */
+static void wake(gs_sim *s, uint32_t i)
+{
+    double x[3], v[3];
+    gs_flight(s, i, s->s.step, x, v);
+    memcpy(&s->s.pos[3 * (size_t)i], x, sizeof x);
+    memcpy(&s->s.vel[3 * (size_t)i], v, sizeof v);
+    s->wake[i] = 0;
+    s->act[s->nact++] = i;
+    s->act_sorted = 0;
+}
+
+/* Wake every sleeper in the middle of a step (the awake grains have moved
+ * to the new step): its state at the previous step, then the same move. */
+static void wake_all_moved(gs_sim *s)
+{
+    s->s.step--;
+    while (s->nheap) {
+        uint32_t i = s->heap[--s->nheap];
+        s->hpos[i] = UINT32_MAX;
+        wake(s, i);
+        gs_predict_one(s, i);
+    }
+    s->s.step++;
+}
+
+static void sort_act(gs_sim *s)
+{
+    uint32_t *a = s->act;
+    for (uint32_t q = 1; q < s->nact; q++) {
+        uint32_t v = a[q], p = q;
+        while (p > 0 && a[p - 1] > v) a[p] = a[p - 1], p--;
+        a[p] = v;
+    }
+    s->act_sorted = 1;
+}
+
+/* Seconds until grain i (awake, moving freely) is skin/2 away, horizontally,
+ * from where the lists were built: the root of |p + v t| = r. */
+static double skin_time(const gs_sim *s, uint32_t i)
+{
+    const double *x = &s->s.pos[3 * (size_t)i], *v = &s->s.vel[3 * (size_t)i];
+    double px = x[0] - s->ref[2 * i], py = x[1] - s->ref[2 * i + 1];
+    double r = 0.5 * s->skin * (1 - 1e-9);
+    double vv = v[0] * v[0] + v[1] * v[1], pv = px * v[0] + py * v[1], c = px * px + py * py - r * r;
+    if (c >= 0) return 0;
+    if (vv == 0) return INFINITY;
+    return (sqrt(pv * pv - vv * c) - pv) / vv; /* c < 0: one positive root */
+}
+
+/* After a step: touched grains' sleeping neighbours wake; untouched awake
+ * grains whose certificate covers a step or more go to sleep. */
+static void certify(gs_sim *s, double zf, double vzf)
+{
+    uint64_t step = s->s.step;
+    double dt = s->m.dt;
+    unsigned char *keep = s->mark;
+    for (uint32_t t = 0; t < s->ntouched; t++) {
+        uint32_t i = s->tlist[t];
+        keep[i] = 1;
+        /* a grain-grain contact breaks every bound on where i goes; any
+         * contact breaks the free flight some certificates count on */
+        int sph = s->sphere_touched[i];
+        for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++) {
+            uint32_t j = s->nbr[q];
+            if (s->wake[j] && (sph || s->relies[j])) {
+                heap_remove(s, j);
+                wake(s, j);
+            }
+            if (sph) keep[j] = 1;
+        }
+    }
+    uint32_t na = 0;
+    for (uint32_t q = 0; q < s->nact; q++) {
+        uint32_t i = s->act[q];
+        if (!keep[i]) {
+            int relies;
+            double t = fmin(gs_jump_free_time(s, i, zf, vzf, &relies), skin_time(s, i));
+            double k = floor(t / dt) - 1;
+            if (k >= 1) {
+                if (k > 1e12) k = 1e12;
+                s->anchor[i] = step;
+                s->relies[i] = (unsigned char)relies;
+                s->wake[i] = step + (uint64_t)k + 1; /* steps step+1 .. step+k are free */
+                heap_push(s, i);
+                continue;
+            }
+        }
+        s->act[na++] = i;
+    }
+    for (uint32_t q = 0; q < na; q++) keep[s->act[q]] = 0;
+    s->nact = na;
+}
+
+/* Correct (MODEL.md "Integration") the awake grains; clear the touched
+ * grains' forces for the next step. */
+static void correct_awake(gs_sim *s)
+{
+    const gs_model *m = &s->m;
+    double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
+    double *f = s->force, *v = s->s.vel, *a = s->s.acc;
+    double *w = s->s.omega, *al = s->s.alpha, *tq = s->torque;
+    for (uint32_t q = 0; q < s->nact; q++) {
+        size_t k0 = 3 * (size_t)s->act[q];
+        for (size_t k = k0; k < k0 + 2; k++) {
+            double an = f[k] * im;
+            v[k] += (a[k] + an) * hdt;
+            a[k] = an;
+        }
+        double an = f[k0 + 2] * im - g;
+        v[k0 + 2] += (a[k0 + 2] + an) * hdt;
+        a[k0 + 2] = an;
+        if (m->any_friction)
+            for (size_t k = k0; k < k0 + 3; k++) {
+                double aln = tq[k] * iI;
+                w[k] += (al[k] + aln) * hdt;
+                al[k] = aln;
+            }
+    }
+    for (uint32_t q = 0; q < s->ntouched; q++) {
+        size_t k0 = 3 * (size_t)s->tlist[q];
+        f[k0] = f[k0 + 1] = f[k0 + 2] = 0;
+        tq[k0] = tq[k0 + 1] = tq[k0 + 2] = 0;
+    }
+}
+
+int gs_jump_step(gs_sim *s)
+{
+    /* wake those whose next step may hold a contact, at their state now */
+    while (s->nheap && s->wake[s->heap[0]] <= s->s.step + 1) {
+        uint32_t i = s->heap[0];
+        heap_remove(s, i);
+        wake(s, i);
+    }
+    if (!s->act_sorted) sort_act(s);
+    for (uint32_t q = 0; q < s->nact; q++) gs_predict_one(s, s->act[q]);
+    s->s.step++;
+    /* sleepers stay within skin/2 by construction: only the awake can make
+     * the lists stale */
+    if (gs_lists_stale_among(s, s->act, s->nact)) {
+        wake_all_moved(s);
+        sort_act(s);
+        if (gs_sim_build_lists(s)) {
+            s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+            return s->fail.code;
+        }
+    } else if (gs_scat_refresh_stale(s, s->act, s->nact)) {
+        s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+        return s->fail.code;
+    }
+    const gs_model *m = &s->m;
+    double zf = 0, vzf = 0;
+    if (s->nact) gs_floor_motion(m, (double)s->s.step * m->dt, &zf, &vzf);
+    gs_touched_reset(s);
+    for (uint32_t q = 0; q < s->nact; q++) gs_walls(s, s->act[q], zf, vzf);
+    /* pairs of awake grains (a sleeper touches nothing), each once, in the
+     * order of the lower index then the higher: a fixed order */
+    for (uint32_t q = 0; q < s->nact; q++) {
+        uint32_t i = s->act[q];
+        for (uint32_t p = s->pair_start[i]; p < s->pair_start[i + 1]; p++)
+            if (!s->wake[s->pair[p].j]) gs_pair(s, i, &s->pair[p]);
+    }
+    s->c.grain_steps_searched += s->nact;
+    s->c.grain_steps_in_contact += s->ntouched;
+    s->c.grain_steps += s->s.n;
+    correct_awake(s);
+    gs_check_finite(s);
+    certify(s, zf, vzf);
+    s->c.steps++;
+    return s->fail.code;
+}
+
+void gs_jump_restore(gs_sim *s)
+{
+    s->nheap = s->nact = 0;
+    for (uint32_t i = 0; i < s->s.n; i++) {
+        s->hpos[i] = UINT32_MAX;
+        if (s->wake[i]) heap_push(s, i);
+        else s->act[s->nact++] = i;
+    }
+    s->act_sorted = 1;
+}

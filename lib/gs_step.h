@@ -1,0 +1,80 @@
+/* gs_step.h -- the parts of the step that the integrators share (gs_sim.c
+ * defines them; gs_jump.c and gs_freeflight.c use them).  Internal to the
+ * simulator: not installed. */
+#ifndef GS_STEP_H
+#define GS_STEP_H
+
+#include "gs_sim.h"
+
+/* Contacts of grain i with the plates and its listed scatterers, at floor
+ * height zf and floor speed vzf; forces and torques added, contacts noted. */
+void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf);
+/* The contact of the pair (i, e->j), if any. */
+void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e);
+/* Move grain i and predict its velocity and spin (MODEL.md "Integration"),
+ * with the same arithmetic as the step over every grain. */
+static inline void gs_predict_one(gs_sim *s, uint32_t i)
+{
+    double dt = s->m.dt, hdt2 = 0.5 * dt * dt;
+    double *x = s->s.pos, *vs = s->vstar;
+    const double *v = s->s.vel, *a = s->s.acc;
+    size_t k0 = 3 * (size_t)i;
+    for (size_t k = k0; k < k0 + 3; k++) {
+        x[k] += v[k] * dt + a[k] * hdt2;
+        vs[k] = v[k] + a[k] * dt;
+    }
+    if (s->m.any_friction) {
+        double *ws = s->wstar;
+        const double *w = s->s.omega, *al = s->s.alpha;
+        for (size_t k = k0; k < k0 + 3; k++) ws[k] = w[k] + al[k] * dt;
+    }
+}
+/* Some grain of list[0..n) has moved more than skin/2 since the build. */
+int gs_lists_stale_among(const gs_sim *s, const uint32_t *list, uint32_t n);
+/* Rebuild the scatterer list of each grain of list[0..n) that has moved
+ * more than skin_scat/2 from its sref.  0, or -1 out of memory. */
+int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n);
+/* Throw away the last step's touched flags and start a new touched list. */
+void gs_touched_reset(gs_sim *s);
+/* The touched grains have finite accelerations and spins; else s->fail. */
+void gs_check_finite(gs_sim *s);
+
+/* Where grain i is at step `step` and how fast it goes, when it is in free
+ * flight from its anchor: the exact solution of the step's recurrence under
+ * gravity alone, x0 + v0 tau + a tau^2 / 2 at tau = (step - anchor) dt. */
+static inline void gs_flight(const gs_sim *s, uint32_t i, uint64_t step, double x[3], double v[3])
+{
+    const double *x0 = &s->s.pos[3 * (size_t)i], *v0 = &s->s.vel[3 * (size_t)i];
+    double tau = (double)(step - s->anchor[i]) * s->m.dt, g = s->m.gravity;
+    x[0] = x0[0] + v0[0] * tau;
+    x[1] = x0[1] + v0[1] * tau;
+    x[2] = x0[2] + (v0[2] - 0.5 * g * tau) * tau;
+    v[0] = v0[0];
+    v[1] = v0[1];
+    v[2] = v0[2] - g * tau;
+}
+
+/* Grain j's position and velocity now, asleep or not. */
+static inline void gs_current(const gs_sim *s, uint32_t j, double x[3], double v[3])
+{
+    if (s->wake && s->wake[j]) {
+        gs_flight(s, j, s->s.step, x, v);
+        return;
+    }
+    for (int c = 0; c < 3; c++) {
+        x[c] = s->s.pos[3 * (size_t)j + c];
+        v[c] = s->s.vel[3 * (size_t)j + c];
+    }
+}
+
+/* Seconds grain i is certain to touch nothing, from now (gs_freeflight.c):
+ * plates and scatterers alone; and those with the neighbours in free flight
+ * at their present velocities. */
+double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf);
+double gs_free_time(const gs_sim *s, uint32_t i, double zf);
+/* The jump integrator's: the neighbours bounded either way (see the source);
+ * *relies is set when the certificate holds only while the neighbours now in
+ * free flight stay so. */
+double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int *relies);
+
+#endif

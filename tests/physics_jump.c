@@ -1,0 +1,246 @@
+/* physics_jump.c -- the jump integrator (lib/gs_jump.c) against the plain one.
+ *
+ * 1. Certificates are never wrong.  After every step, every sleeping grain's
+ *    state is computed from its anchor and checked, by brute force against
+ *    every plate, scatterer and grain, for an overlap: one would be a contact
+ *    the integrator missed.  Scenes: the paper's law at Gamma 3.5 and 7.2,
+ *    e_n 0.36 and 1, with and without scatterers, dense and dilute.
+ * 2. Only rounding differs.  From one initial state, the jump and plain runs
+ *    are compared step by step; so are two plain runs whose initial x differ
+ *    by one ulp.  Both differences start at rounding level and grow with the
+ *    chaos of the collisions: the steps each takes to pass 1e-9 cm and 1e-5
+ *    cm must be within a factor 4 of each other (a missed or spurious contact
+ *    would move a grain by a dt^2 ~ 1e-6 cm at once, and the jump run would
+ *    pass 1e-9 cm far sooner).
+ * 3. The jump integrator reports the same contacts: contact-steps by type
+ *    over a run agree with the plain run's within their Poisson error
+ *    (5 sigma) at Gamma 7.2, e_n 1, where contacts are single impacts of
+ *    about 100 steps: chaos makes the runs differ, not the physics.  (Means
+ *    of D, T_g, the VDF and g(r) over whole runs are compared by
+ *    tests/gransim_jump.sh.)
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gs_model.h"
+#include "gs_sim.h"
+#include "gs_step.h"
+#include "gt_rng.h"
+#include "tap.h"
+
+#define SIGMA 0.44
+#define SIGMA_HS 0.2
+
+typedef struct {
+    const char *name;
+    double L, gamma, en;
+    uint32_t n, nsub;
+    int jump;
+    unsigned seed;
+} scene;
+
+static double min_image(double d, double L) { return d - L * nearbyint(d / L); }
+
+static void setup(gs_sim *s, const scene *sc, int jump)
+{
+    memset(s, 0, sizeof *s);
+    gs_model *m = &s->m;
+    m->L = sc->L;
+    m->sigma = SIGMA;
+    m->density = GS_PAPER_DENSITY;
+    m->gap = GS_PAPER_GAP;
+    m->freq = GS_PAPER_FREQ;
+    m->gravity = GS_GRAVITY;
+    m->amplitude = sc->gamma * GS_GRAVITY / pow(2 * GS_PI * GS_PAPER_FREQ, 2);
+    m->tn = GS_PAPER_TN;
+    m->dt = GS_PAPER_TN / GS_PAPER_DT_PER_TN;
+    m->en[GS_SPHERE] = m->en[GS_SCATTERER] = sc->en;
+    m->en[GS_FLOOR] = m->en[GS_CEILING] = GS_PAPER_EN_PLATE;
+    for (int k = 0; k < GS_NTYPES; k++) m->mu[k] = GS_PAPER_MU;
+    m->sigma_hs = SIGMA_HS;
+    m->friction = GS_FRICTION_CAPPED;
+    gs_model_derive(m);
+    uint32_t n = sc->n;
+    s->s.n = n;
+    s->s.pos = calloc(3 * n, sizeof(double));
+    s->s.vel = calloc(3 * n, sizeof(double));
+    s->s.omega = calloc(3 * n, sizeof(double));
+    s->s.acc = calloc(3 * n, sizeof(double));
+    s->s.alpha = calloc(3 * n, sizeof(double));
+    s->max_overlap_frac = 0.05;
+    s->jump = jump;
+    gt_rng r;
+    gt_rng_seed(&r, sc->seed);
+    double L = sc->L;
+    s->s.nsub = sc->nsub;
+    s->s.sub = malloc(2 * (sc->nsub + 1) * sizeof(double));
+    for (uint32_t k = 0; k < sc->nsub; k++)
+        for (;;) {
+            double p[2] = {L * gt_rng_uniform(&r), L * gt_rng_uniform(&r)};
+            int free_ = 1;
+            for (uint32_t j = 0; j < k && free_; j++) {
+                double dx = min_image(p[0] - s->s.sub[2 * j], L), dy = min_image(p[1] - s->s.sub[2 * j + 1], L);
+                if (dx * dx + dy * dy < SIGMA_HS * SIGMA_HS) free_ = 0;
+            }
+            if (free_) {
+                s->s.sub[2 * k] = p[0], s->s.sub[2 * k + 1] = p[1];
+                break;
+            }
+        }
+    /* grains above the scatterers' reach, not overlapping, moving at the
+     * drive's speed scale */
+    double vs = m->amplitude * m->w + 5, *x = s->s.pos;
+    for (uint32_t i = 0; i < n; i++) {
+        for (int tries = 0;; tries++) {
+            double p[3] = {L * gt_rng_uniform(&r), L * gt_rng_uniform(&r), 0.36 + 0.05 * gt_rng_uniform(&r)};
+            int free_ = 1;
+            for (uint32_t j = 0; j < i && free_; j++) {
+                double dx = min_image(p[0] - x[3 * j], L), dy = min_image(p[1] - x[3 * j + 1], L), dz = p[2] - x[3 * j + 2];
+                if (dx * dx + dy * dy + dz * dz < (SIGMA + 0.01) * (SIGMA + 0.01)) free_ = 0;
+            }
+            if (free_ || tries > 100000) {
+                memcpy(&x[3 * i], p, sizeof p);
+                break;
+            }
+        }
+        for (int c = 0; c < 3; c++) s->s.vel[3 * i + c] = vs * gt_rng_normal(&r);
+    }
+}
+
+static void release(gs_sim *s)
+{
+    gs_sim_free(s);
+    free(s->s.pos), free(s->s.vel), free(s->s.omega), free(s->s.acc), free(s->s.alpha), free(s->s.sub);
+}
+
+/* Does grain i, at x, overlap anything (others at their current states)? */
+static int overlaps(gs_sim *s, uint32_t i, const double *x, const double *pos, double zf)
+{
+    const gs_model *m = &s->m;
+    double L = m->L, h = x[2] - zf;
+    if (h < m->radius || zf + m->gap - x[2] < m->radius) return 1;
+    for (uint32_t k = 0; k < s->s.nsub; k++) {
+        double dx = min_image(x[0] - s->s.sub[2 * k], L), dy = min_image(x[1] - s->s.sub[2 * k + 1], L);
+        if (dx * dx + dy * dy + h * h < m->rc_scat * m->rc_scat) return 1;
+    }
+    for (uint32_t j = 0; j < s->s.n; j++) {
+        if (j == i) continue;
+        double dx = min_image(x[0] - pos[3 * j], L), dy = min_image(x[1] - pos[3 * j + 1], L), dz = x[2] - pos[3 * j + 2];
+        if (dx * dx + dy * dy + dz * dz < m->sigma * m->sigma) return 1;
+    }
+    return 0;
+}
+
+static void test_certificates(const scene *sc, long nsteps)
+{
+    gs_sim s;
+    setup(&s, sc, 1);
+    int rc = gs_sim_init(&s) || gs_sim_prime(&s);
+    long checked = 0, missed = 0, first_bad = -1;
+    for (long k = 0; k < nsteps && !rc; k++) {
+        rc = gs_sim_step(&s);
+        const double *pos, *vel;
+        gs_sim_view(&s, &pos, &vel);
+        double zf = gs_floor_z(&s.m, (double)s.s.step * s.m.dt);
+        for (uint32_t i = 0; i < s.s.n; i++) {
+            if (!s.wake[i]) continue;
+            checked++;
+            if (overlaps(&s, i, &pos[3 * i], pos, zf)) {
+                if (first_bad < 0) first_bad = k;
+                missed++;
+            }
+        }
+    }
+    double frac = (double)s.c.grain_steps_searched / (double)s.c.grain_steps;
+    ok(!rc && missed == 0 && checked > 0,
+       "%s: %ld steps, %ld sleeping grain-steps checked by brute force, %ld overlapping (first at step %ld); "
+       "searched %.2f %% of grain-steps, in contact %.2f %%",
+       sc->name, nsteps, checked, missed, first_bad, 100 * frac,
+       100.0 * (double)s.c.grain_steps_in_contact / (double)s.c.grain_steps);
+    release(&s);
+}
+
+/* Steps until the largest position difference first exceeds each threshold. */
+typedef struct {
+    long pass[2];
+    uint64_t contacts[GS_NTYPES];
+} divergence;
+
+static const double thresholds[2] = {1e-9, 1e-5};
+
+static divergence diverge(const scene *sc, int jump_b, int perturb_b, long nsteps)
+{
+    gs_sim a, b;
+    setup(&a, sc, 0);
+    setup(&b, sc, jump_b);
+    if (perturb_b)
+        for (uint32_t i = 0; i < b.s.n; i++) b.s.pos[3 * i] = nextafter(b.s.pos[3 * i], 100);
+    divergence d = {{-1, -1}, {0}};
+    int rc = gs_sim_init(&a) || gs_sim_prime(&a) || gs_sim_init(&b) || gs_sim_prime(&b);
+    for (long k = 0; k < nsteps && !rc && d.pass[1] < 0; k++) {
+        rc = gs_sim_step(&a) || gs_sim_step(&b);
+        const double *pb, *vb;
+        gs_sim_view(&b, &pb, &vb);
+        double worst = 0;
+        for (uint32_t q = 0; q < 3 * a.s.n; q++) worst = fmax(worst, fabs(a.s.pos[q] - pb[q]));
+        for (int t = 0; t < 2; t++)
+            if (d.pass[t] < 0 && worst > thresholds[t]) d.pass[t] = k + 1;
+    }
+    if (rc) d.pass[0] = d.pass[1] = -2;
+    release(&a);
+    release(&b);
+    return d;
+}
+
+static void test_divergence(const scene *sc, long nsteps)
+{
+    divergence j = diverge(sc, 1, 0, nsteps), p = diverge(sc, 0, 1, nsteps);
+    for (int t = 0; t < 2; t++) {
+        long a = j.pass[t] < 0 ? nsteps : j.pass[t], b = p.pass[t] < 0 ? nsteps : p.pass[t];
+        ok(j.pass[t] != -2 && p.pass[t] != -2 && a >= b / 4 && b >= a / 4,
+           "%s: jump against plain passes %g cm after %ld steps; plain against plain moved by one ulp, after %ld "
+           "(within a factor 4; %ld = not within the run)",
+           sc->name, thresholds[t], a, b, nsteps);
+    }
+}
+
+static void test_contacts(const scene *sc, long nsteps)
+{
+    gs_sim a, b;
+    setup(&a, sc, 0);
+    setup(&b, sc, 1);
+    int rc = gs_sim_init(&a) || gs_sim_prime(&a) || gs_sim_init(&b) || gs_sim_prime(&b);
+    for (long k = 0; k < nsteps && !rc; k++) rc = gs_sim_step(&a) || gs_sim_step(&b);
+    /* contact-steps come in episodes of about 100 steps (t_n/dt): the count
+     * of episodes is the Poisson variable */
+    int good = !rc;
+    for (int t = 0; t < GS_NTYPES; t++) {
+        double ca = (double)a.c.contacts[t], cb = (double)b.c.contacts[t], ep = 100;
+        double sd = ep * sqrt((ca + cb) / ep + 1);
+        if (fabs(ca - cb) > 5 * sd) good = 0;
+        diag("%s: contact-steps of type %d: plain %.0f, jump %.0f (5 sigma = %.0f)", sc->name, t, ca, cb, 5 * sd);
+    }
+    ok(good, "%s: contact-steps by type agree between jump and plain over %ld steps", sc->name, nsteps);
+    release(&a);
+    release(&b);
+}
+
+int main(void)
+{
+    const scene scenes[] = {
+        {"paper law, Gamma 3.5, e_n 0.36, L 4, 24 grains", 4, 3.5, 0.36, 24, 150, 1, 11},
+        {"Gamma 7.2, e_n 1", 4, 7.2, 1.0, 24, 150, 1, 12},
+        {"Gamma 3.5, e_n 0.36, dense (40 grains in L 4, phi 0.38)", 4, 3.5, 0.36, 40, 150, 1, 13},
+        {"Gamma 7.2, e_n 0.36, no scatterers", 4, 7.2, 0.36, 24, 0, 1, 14},
+        {"Gamma 3.5, e_n 0.36, L 8, 63 grains", 8, 3.5, 0.36, 63, 600, 1, 15},
+    };
+    int ns = (int)(sizeof scenes / sizeof scenes[0]);
+    for (int q = 0; q < ns; q++) test_certificates(&scenes[q], 100000);
+    for (int q = 0; q < 2; q++) test_divergence(&scenes[q], 400000);
+    /* single impacts (not the long rests on the scatterer layer of Gamma
+     * 3.5, e_n 0.36, whose counts no Poisson law describes) */
+    test_contacts(&scenes[1], 700000);
+    return done();
+}
