@@ -44,10 +44,10 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf)
     /* slack: positions are integrated, not exact; keep far from equality */
     double eps = 1e-9 * m->sigma;
     double h = x[2] - zf;
-    double down = fmax(0, -v[2]) + aw, up = fmax(0, v[2]) + aw;
+    double down = gs_hi(0, -v[2]) + aw, up = gs_hi(0, v[2]) + aw;
     double t = fall_time(h - m->radius - eps, down, g);
     double tc = m->gap - h - m->radius - eps;
-    t = fmin(t, tc <= 0 ? 0 : (up > 0 ? tc / up : INFINITY));
+    t = gs_lo(t, tc <= 0 ? 0 : (up > 0 ? tc / up : INFINITY));
     if (s->s.nsub) {
         double tv = fall_time(h - m->rc_scat - eps, down, g);
         if (tv < t) {
@@ -69,7 +69,7 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf)
              * when the list was made. */
             double dc = m->rc_scat + 0.5 * s->skin_scat;
             double gh = dc - m->rc_scat - eps, g3 = sqrt(dc * dc + h * h) - m->rc_scat - eps;
-            th = fmax(vh > 0 ? gh / vh : INFINITY, fall_time(g3, vr, g));
+            th = gs_hi(vh > 0 ? gh / vh : INFINITY, fall_time(g3, vr, g));
             double rc = m->rc_scat;
             for (uint32_t q = 0; q < s->scat_count[i]; q++) {
                 double dx = x[0] - list[q].x, dy = x[1] - list[q].y, dh2 = dx * dx + dy * dy;
@@ -82,10 +82,10 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf)
                 double tq = gq <= 0 ? 0 : (closing_h > 0 ? gq / closing_h : INFINITY);
                 if (tq >= th) continue;
                 double closing_3 = aw - (dx * v[0] + dy * v[1] + h * v[2]) / r3;
-                tq = fmax(tq, fall_time(g3q, closing_3, g));
+                tq = gs_hi(tq, fall_time(g3q, closing_3, g));
                 if (tq < th) th = tq;
             }
-            t = fmin(t, fmax(tv, th));
+            t = gs_lo(t, gs_hi(tv, th));
         }
     }
     return t;
@@ -118,7 +118,7 @@ double gs_free_time(const gs_sim *s, uint32_t i, double zf)
         double xj[3], vj[3], d[3];
         gs_current(s, j, xj, vj);
         double r = pair_sep(s, q, x, xj, d);
-        t = fmin(t, free_pair_time(r - s->m.sigma - slack, d, r, v, vj));
+        t = gs_lo(t, free_pair_time(r - s->m.sigma - slack, d, r, v, vj));
     }
     return t;
 }
@@ -164,9 +164,9 @@ double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int
         double r = pair_sep(s, q, x, xj, d), gap = r - s->m.sigma - 1e-9 * s->m.sigma;
         if (gap <= 0) return *relies = 0, 0.0;
         double t_e = energy_free_time(s, gap, speed_i, j, vj, vzf);
-        te = fmin(te, t_e);
+        te = gs_lo(te, t_e);
         /* a touched neighbour changes course: only the energy bound holds */
-        tx = fmin(tx, s->touched[j] ? t_e : free_pair_time(gap, d, r, v, vj));
+        tx = gs_lo(tx, s->touched[j] ? t_e : free_pair_time(gap, d, r, v, vj));
     }
     /* the exact bound holds only while the free neighbours stay free: the
      * certificate then relies on them (a plate or scatterer contact of one
@@ -194,7 +194,7 @@ void gs_freeflight_update(gs_sim *s)
     for (uint32_t i = 0; i < n; i++) {
         if (ns[i] > step || s->touched[i]) continue;
         double t = gs_free_time(s, i, zf);
-        double k = floor(t / dt) - 1;
+        double k = gs_floor(t / dt) - 1;
         if (k < 1) continue;
         if (k > 1e9) k = 1e9;
         ns[i] = step + (uint64_t)k + 1;

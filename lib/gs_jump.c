@@ -29,42 +29,47 @@
 
 /* ---- the queue of sleepers: a binary heap by wake step, indexed ---------- */
 
-static void heap_swap(gs_sim *s, uint32_t a, uint32_t b)
+/* heap[p] holds grain hg[p] and its wake step hk[p] side by side, so the
+ * sifting reads no other array */
+static void heap_set(gs_sim *s, uint32_t p, uint32_t i, uint64_t key)
 {
-    uint32_t i = s->heap[a], j = s->heap[b];
-    s->heap[a] = j;
-    s->heap[b] = i;
-    s->hpos[j] = a;
-    s->hpos[i] = b;
+    s->heap[p] = i;
+    s->hkey[p] = key;
+    s->hpos[i] = p;
 }
 
 static void heap_up(gs_sim *s, uint32_t p)
 {
+    uint32_t i = s->heap[p];
+    uint64_t key = s->hkey[p];
     while (p > 0) {
         uint32_t up = (p - 1) / 2;
-        if (s->wake[s->heap[up]] <= s->wake[s->heap[p]]) break;
-        heap_swap(s, up, p);
+        if (s->hkey[up] <= key) break;
+        heap_set(s, p, s->heap[up], s->hkey[up]);
         p = up;
     }
+    heap_set(s, p, i, key);
 }
 
 static void heap_down(gs_sim *s, uint32_t p)
 {
+    uint32_t i = s->heap[p], n = s->nheap;
+    uint64_t key = s->hkey[p];
     for (;;) {
-        uint32_t l = 2 * p + 1, r = l + 1, m = p;
-        if (l < s->nheap && s->wake[s->heap[l]] < s->wake[s->heap[m]]) m = l;
-        if (r < s->nheap && s->wake[s->heap[r]] < s->wake[s->heap[m]]) m = r;
-        if (m == p) break;
-        heap_swap(s, m, p);
+        uint32_t l = 2 * p + 1, m = l;
+        if (l >= n) break;
+        if (l + 1 < n && s->hkey[l + 1] < s->hkey[l]) m = l + 1;
+        if (s->hkey[m] >= key) break;
+        heap_set(s, p, s->heap[m], s->hkey[m]);
         p = m;
     }
+    heap_set(s, p, i, key);
 }
 
 static void heap_push(gs_sim *s, uint32_t i)
 {
-    s->heap[s->nheap] = i;
-    s->hpos[i] = s->nheap++;
-    heap_up(s, s->hpos[i]);
+    heap_set(s, s->nheap, i, s->wake[i]);
+    heap_up(s, s->nheap++);
 }
 
 static void heap_remove(gs_sim *s, uint32_t i)
@@ -72,9 +77,8 @@ static void heap_remove(gs_sim *s, uint32_t i)
     uint32_t p = s->hpos[i], last = --s->nheap;
     s->hpos[i] = UINT32_MAX;
     if (p == last) return;
-    uint32_t e = s->heap[last];
-    s->heap[p] = e;
-    s->hpos[e] = p;
+    heap_set(s, p, s->heap[last], s->hkey[last]);
+    uint32_t e = s->heap[p];
     heap_down(s, p);
     heap_up(s, s->hpos[e]);
 }
@@ -158,8 +162,8 @@ static void certify(gs_sim *s, double zf, double vzf)
         uint32_t i = s->act[q];
         if (!keep[i]) {
             int relies;
-            double t = fmin(gs_jump_free_time(s, i, zf, vzf, &relies), skin_time(s, i));
-            double k = floor(t / dt) - 1;
+            double t = gs_lo(gs_jump_free_time(s, i, zf, vzf, &relies), skin_time(s, i));
+            double k = gs_floor(t / dt) - 1;
             if (k >= 1) {
                 if (k > 1e12) k = 1e12;
                 s->anchor[i] = step;
@@ -210,7 +214,7 @@ static void correct_awake(gs_sim *s)
 int gs_jump_step(gs_sim *s)
 {
     /* wake those whose next step may hold a contact, at their state now */
-    while (s->nheap && s->wake[s->heap[0]] <= s->s.step + 1) {
+    while (s->nheap && s->hkey[0] <= s->s.step + 1) {
         uint32_t i = s->heap[0];
         heap_remove(s, i);
         wake(s, i);

@@ -18,7 +18,7 @@
 
 static double wrap(double x, double L)
 {
-    double w = x - L * floor(x / L);
+    double w = x - L * gs_floor(x / L);
     return w >= L ? 0 : w;
 }
 
@@ -61,6 +61,7 @@ int gs_sim_init(gs_sim *s)
     s->act = xcalloc(n, sizeof(uint32_t), &bad);
     s->heap = xcalloc(n, sizeof(uint32_t), &bad);
     s->hpos = xcalloc(n, sizeof(uint32_t), &bad);
+    s->hkey = xcalloc(n, sizeof(uint64_t), &bad);
     s->view_pos = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->view_vel = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->all_busy = 1;
@@ -132,6 +133,7 @@ void gs_sim_free(gs_sim *s)
     free(s->act);
     free(s->heap);
     free(s->hpos);
+    free(s->hkey);
     free(s->view_pos);
     free(s->view_vel);
     free(s->sgrid_start);
@@ -152,7 +154,7 @@ static int push_pair(gs_sim *s, size_t *np, uint32_t i, uint32_t j)
     const double *x = s->ref;
     double L = s->m.L, rl = s->m.sigma + s->skin;
     double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
-    double ox = L * nearbyint(dx / L), oy = L * nearbyint(dy / L);
+    double ox = L * gs_round(dx / L), oy = L * gs_round(dy / L);
     dx -= ox;
     dy -= oy;
     if (dx * dx + dy * dy >= rl * rl) return 0;
@@ -231,8 +233,8 @@ static int build_scat_one(gs_sim *s, uint32_t i)
                 /* the image nearest the grain, computed from (k, image) alone
                  * so that every build gives the same bits */
                 double X = s->s.sub[2 * k], Y = s->s.sub[2 * k + 1];
-                X += L * nearbyint((xi - X) / L);
-                Y += L * nearbyint((yi - Y) / L);
+                X += L * gs_round((xi - X) / L);
+                Y += L * gs_round((yi - Y) / L);
                 double ddx = xi - X, ddy = yi - Y;
                 if (ddx * ddx + ddy * ddy >= rl * rl) continue;
                 if (cnt == s->scat_cap) return 1;
@@ -604,8 +606,10 @@ void gs_check_finite(gs_sim *s)
     const double *a = s->s.acc, *w = s->s.omega;
     for (uint32_t q = 0; q < s->ntouched && !s->fail.code; q++) {
         uint32_t i = s->tlist[q];
-        if (!isfinite(a[3 * i]) || !isfinite(a[3 * i + 1]) || !isfinite(a[3 * i + 2]) || !isfinite(w[3 * i]) ||
-            !isfinite(w[3 * i + 1]) || !isfinite(w[3 * i + 2]))
+        /* a NaN or an infinity anywhere makes the sum non-finite (finite
+         * values this large, 1e308, would be as wrong) */
+        double sum = a[3 * i] + a[3 * i + 1] + a[3 * i + 2] + w[3 * i] + w[3 * i + 1] + w[3 * i + 2];
+        if (!isfinite(sum))
             s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
     }
 }

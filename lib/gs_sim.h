@@ -61,8 +61,8 @@ typedef struct {
  * wakes every grain: a thick skin for pairs (few at these densities), and
  * per-grain scatterer lists refreshed on their own with a thin one. */
 #define GS_SKIN_STEP 0.1
-#define GS_SKIN_JUMP 0.5
-#define GS_SKIN_SCAT_JUMP 0.05
+#define GS_SKIN_JUMP 0.2
+#define GS_SKIN_SCAT_JUMP 0.03
 
 typedef struct {
     gs_model m;
@@ -120,6 +120,7 @@ typedef struct {
     uint32_t *act, nact;
     int act_sorted;
     uint32_t *heap, *hpos, nheap; /* hpos[i]: i's place in heap, UINT32_MAX if none */
+    uint64_t *hkey;               /* wake step of heap[p] */
     double *view_pos, *view_vel;  /* gs_sim_view's output, 3 n each */
     /* cell grid for building grain lists */
     int nc;                       /* cells per side, 0 = all pairs */

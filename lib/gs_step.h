@@ -39,6 +39,25 @@ void gs_touched_reset(gs_sim *s);
 /* The touched grains have finite accelerations and spins; else s->fail. */
 void gs_check_finite(gs_sim *s);
 
+/* min and max that compile to one instruction (fmin and fmax are calls) */
+static inline double gs_lo(double a, double b) { return a < b ? a : b; }
+static inline double gs_hi(double a, double b) { return a > b ? a : b; }
+
+/* nearbyint and floor in the default rounding mode, inline (without SSE4.1
+ * they are library calls): adding and removing 1.5 2^52 leaves x rounded to
+ * an integer, ties to even, for |x| < 2^51; larger values are integers. */
+static inline double gs_round(double x)
+{
+    const double magic = 6755399441055744.0; /* 1.5 * 2^52 */
+    if (!(x > -2251799813685248.0 && x < 2251799813685248.0)) return x;
+    return (x + magic) - magic; /* not folded: C keeps IEEE order without -ffast-math */
+}
+static inline double gs_floor(double x)
+{
+    double r = gs_round(x);
+    return r > x ? r - 1 : r;
+}
+
 /* Where grain i is at step `step` and how fast it goes, when it is in free
  * flight from its anchor: the exact solution of the step's recurrence under
  * gravity alone, x0 + v0 tau + a tau^2 / 2 at tau = (step - anchor) dt. */
