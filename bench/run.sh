@@ -63,12 +63,13 @@ else
 fi
 
 echo
-echo "== simulator: the paper's scene, dt = t_n/100, one core, against LAMMPS in the same run"
-echo "(gransim: 0.3 s simulated after placement; LAMMPS: bench/lammps, transient phase without output, 0.1 s)"
-printf '%-5s %-4s %10s %10s %9s %9s %9s %9s %11s %9s %9s\n' phi N "plain ns" "skip ns" "plain s/s" "skip s/s" \
-    "skip/pl" "contact%" "searched%" "LAMMPS s/s" "L/skip"
+echo "== simulator: the paper's scene, dt = t_n/100, one core, every integrator and LAMMPS in the same run"
+echo "(gransim: 1 s simulated after placement, frames every 0.01 s to /dev/null; LAMMPS: bench/lammps,"
+echo " transient phase without output, 0.1 s)"
+printf '%-5s %-4s %9s %9s %9s %9s %9s %9s %8s %9s %9s %11s %9s\n' phi N "plain ns" "skip ns" "jump ns" "plain s/s" \
+    "jump s/s" "pl/jump" "contact%" "searched%" "1/contact" "LAMMPS s/s" "L/jump"
 sim() { # N INTEGRATOR: "ns-per-grain-step wall-s-per-sim-s contact% searched%"
-    "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --transient 0.3 --time 0 --every 0.3 --seed 5 \
+    "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --transient 1 --time 0 --every 0.01 --seed 5 \
         --integrator "$2" -o /dev/null 2>&1 |
         awk '/ns per grain-step/ { for (i = 1; i <= NF; i++) { if ($i == "ns") ns = $(i - 1); if ($i == "simulated") r = $(i - 1) } }
              /with a contact/ { c = $6; s = $(NF - 1) }
@@ -77,20 +78,39 @@ sim() { # N INTEGRATOR: "ns-per-grain-step wall-s-per-sim-s contact% searched%"
 for pair in "0.15 252" "0.35 588"; do
     set -- $pair
     phi=$1 n=$2
-    set -- $(sim "$n" plain) $(sim "$n" skip)
-    pns=$1 pw=$2 sns=$5 sw=$6 contact=$7 searched=$8
+    set -- $(sim "$n" plain) $(sim "$n" skip) $(sim "$n" jump)
+    pns=$1 pw=$2 sns=$5 jns=$9 jw=${10} contact=${11} searched=${12}
     if command -v lmp >/dev/null 2>&1; then
         lw=$(sh "$HERE/lammps/run.sh" -n -s 5 phi="$phi" ttrans=0.1 trec=0.01 tdump=0.01 2>&1 |
             awk '/^run.sh: transient/ { for (i = 1; i <= NF; i++) if ($i == "wall" && $(i + 1) == "s") w = $(i - 1) } END { print w }')
-        ratio=$(awk -v a="$lw" -v b="$sw" 'BEGIN { printf "%.1fx", a / b }')
+        ratio=$(awk -v a="$lw" -v b="$jw" 'BEGIN { printf "%.1fx", a / b }')
     else
         lw="-" ratio="(no lmp)"
     fi
-    printf '%-5s %-4s %10s %10s %9s %9s %9s %9s %11s %9s %9s\n' "$phi" "$n" "$pns" "$sns" "$pw" "$sw" \
-        "$(awk -v a="$pw" -v b="$sw" 'BEGIN { printf "%.2fx", a / b }')" "$contact" "$searched" "$lw" "$ratio"
+    printf '%-5s %-4s %9s %9s %9s %9s %9s %9s %8s %9s %9s %11s %9s\n' "$phi" "$n" "$pns" "$sns" "$jns" "$pw" "$jw" \
+        "$(awk -v a="$pw" -v b="$jw" 'BEGIN { printf "%.2fx", a / b }')" "$contact" "$searched" \
+        "$(awk -v c="$contact" 'BEGIN { printf "%.0fx", 100 / c }')" "$lw" "$ratio"
 done
 echo "(ns: per grain-step; s/s: wall seconds per simulated second; contact%: grain-steps with a contact, the"
-echo " floor of the search work; searched%: grain-steps whose contacts were searched; LAMMPS: apt-get install lammps)"
+echo " floor of the work: 1/contact is the speed-up over plain if a grain-step in contact cost what an average"
+echo " plain grain-step costs; searched%: grain-steps the jump integrator stepped; LAMMPS: apt-get install lammps)"
+
+echo
+echo "== simulator: cost against size at phi 0.15, Gamma 3.5, e_n 0.36 (jump; 0.3 s after placement)"
+printf '%-5s %-7s %-8s %9s %9s %10s %10s\n' L N scatterers "ns" "s/s" "max RSS MB" "rebuilds"
+for L in 16 32 64 160; do
+    n=$(awk -v l=$L 'BEGIN { printf "%d", 1680 * 0.15 * (l / 16)^2 + 0.5 }')
+    ns=$(awk -v l=$L 'BEGIN { printf "%d", 4100 * (l / 16)^2 + 0.5 }')
+    [ -s "$D/sub-$L.gfr" ] || "$BIN/mksubstrate" --L "$L" --n "$ns" --seed 3 --quiet -o "$D/sub-$L.gfr"
+    /usr/bin/time -f 'rss %M' "$BIN/gransim" --L "$L" --substrate "$D/sub-$L.gfr" --n "$n" --transient 0.3 --time 0 \
+        --every 0.01 --seed 5 -o /dev/null >"$D/scale-$L.err" 2>&1 || true
+    awk -v L="$L" -v n="$n" -v ns="$ns" '
+        /ns per grain-step/ { for (i = 1; i <= NF; i++) { if ($i == "ns") c = $(i - 1); if ($i == "simulated") r = $(i - 1) } }
+        /neighbour lists built/ { b = $5 }
+        /^rss / { m = $2 / 1024 }
+        END { printf "%-5s %-7s %-8s %9s %9.4g %10.1f %10s\n", L, n, ns, c, 1 / r, m, b }' "$D/scale-$L.err"
+done
+echo "(ns: per grain-step; max RSS: the whole process, frames written every 0.01 s)"
 
 echo
 echo "== analysis tools against decompression alone and MDAnalysis (each makes its trajectory once)"

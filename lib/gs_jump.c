@@ -94,7 +94,6 @@ static void wake(gs_sim *s, uint32_t i)
     memcpy(&s->s.vel[3 * (size_t)i], v, sizeof v);
     s->wake[i] = 0;
     s->act[s->nact++] = i;
-    s->act_sorted = 0;
 }
 
 /* Wake every sleeper in the middle of a step (the awake grains have moved
@@ -111,15 +110,35 @@ static void wake_all_moved(gs_sim *s)
     s->s.step++;
 }
 
-static void sort_act(gs_sim *s)
+static int cmp_u64(const void *a, const void *b)
 {
-    uint32_t *a = s->act;
-    for (uint32_t q = 1; q < s->nact; q++) {
-        uint32_t v = a[q], p = q;
-        while (p > 0 && a[p - 1] > v) a[p] = a[p - 1], p--;
-        a[p] = v;
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* The pairs of awake grains (a sleeper touches nothing), each once.  The
+ * forces of those touching are summed in the order of the pair list (lower
+ * index, then the higher's place in its list), whatever the order of the
+ * awake list: a fixed order. */
+static void awake_pairs(gs_sim *s)
+{
+    const double *x = s->s.pos;
+    double sg2 = s->m.sigma * s->m.sigma;
+    uint32_t nc = 0;
+    uint64_t *key = s->cpair_key;
+    for (uint32_t q = 0; q < s->nact; q++) {
+        uint32_t i = s->act[q];
+        for (uint32_t p = s->pair_start[i]; p < s->pair_start[i + 1]; p++) {
+            const gs_pair_entry *e = &s->pair[p];
+            uint32_t j = e->j;
+            if (s->wake[j]) continue;
+            double d0 = x[3 * i] - x[3 * j] - e->ox, d1 = x[3 * i + 1] - x[3 * j + 1] - e->oy;
+            double d2 = x[3 * i + 2] - x[3 * j + 2];
+            if (d0 * d0 + d1 * d1 + d2 * d2 < sg2) key[nc++] = (uint64_t)i << 32 | p;
+        }
     }
-    s->act_sorted = 1;
+    if (nc > 1) qsort(key, nc, sizeof *key, cmp_u64);
+    for (uint32_t c = 0; c < nc; c++) gs_pair(s, (uint32_t)(key[c] >> 32), &s->pair[(uint32_t)key[c]]);
 }
 
 /* Seconds until grain i (awake, moving freely) is skin/2 away, horizontally,
@@ -219,14 +238,12 @@ int gs_jump_step(gs_sim *s)
         heap_remove(s, i);
         wake(s, i);
     }
-    if (!s->act_sorted) sort_act(s);
     for (uint32_t q = 0; q < s->nact; q++) gs_predict_one(s, s->act[q]);
     s->s.step++;
     /* sleepers stay within skin/2 by construction: only the awake can make
      * the lists stale */
     if (gs_lists_stale_among(s, s->act, s->nact)) {
         wake_all_moved(s);
-        sort_act(s);
         if (gs_sim_build_lists(s)) {
             s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
             return s->fail.code;
@@ -240,13 +257,7 @@ int gs_jump_step(gs_sim *s)
     if (s->nact) gs_floor_motion(m, (double)s->s.step * m->dt, &zf, &vzf);
     gs_touched_reset(s);
     for (uint32_t q = 0; q < s->nact; q++) gs_walls(s, s->act[q], zf, vzf);
-    /* pairs of awake grains (a sleeper touches nothing), each once, in the
-     * order of the lower index then the higher: a fixed order */
-    for (uint32_t q = 0; q < s->nact; q++) {
-        uint32_t i = s->act[q];
-        for (uint32_t p = s->pair_start[i]; p < s->pair_start[i + 1]; p++)
-            if (!s->wake[s->pair[p].j]) gs_pair(s, i, &s->pair[p]);
-    }
+    awake_pairs(s);
     s->c.grain_steps_searched += s->nact;
     s->c.grain_steps_in_contact += s->ntouched;
     s->c.grain_steps += s->s.n;
@@ -265,5 +276,4 @@ void gs_jump_restore(gs_sim *s)
         if (s->wake[i]) heap_push(s, i);
         else s->act[s->nact++] = i;
     }
-    s->act_sorted = 1;
 }

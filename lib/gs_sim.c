@@ -79,6 +79,7 @@ int gs_sim_init(gs_sim *s)
     size_t ncell = (size_t)s->ns * s->ns;
     s->sgrid_start = xcalloc(ncell + 1, sizeof(uint32_t), &bad);
     s->sgrid_index = xcalloc(nsub, sizeof(uint32_t), &bad);
+    s->sgrid_xy = xcalloc(2 * (size_t)nsub, sizeof(double), &bad);
     if (bad) return -1;
     /* counting sort of scatterers by cell (stable: index order within a cell) */
     uint32_t *count = calloc(ncell + 1, sizeof(uint32_t));
@@ -95,7 +96,10 @@ int gs_sim_init(gs_sim *s)
         int cx = (int)(wrap(s->s.sub[2 * k], L) / s->scell), cy = (int)(wrap(s->s.sub[2 * k + 1], L) / s->scell);
         if (cx >= s->ns) cx = s->ns - 1;
         if (cy >= s->ns) cy = s->ns - 1;
-        s->sgrid_index[count[(size_t)cy * s->ns + cx]++] = k;
+        uint32_t q = count[(size_t)cy * s->ns + cx]++;
+        s->sgrid_index[q] = k;
+        s->sgrid_xy[2 * (size_t)q] = s->s.sub[2 * k];
+        s->sgrid_xy[2 * (size_t)q + 1] = s->s.sub[2 * k + 1];
     }
     free(count);
     s->scat_cap = 0;
@@ -138,6 +142,8 @@ void gs_sim_free(gs_sim *s)
     free(s->view_vel);
     free(s->sgrid_start);
     free(s->sgrid_index);
+    free(s->sgrid_xy);
+    free(s->cpair_key);
 }
 
 /* ---- neighbour lists ---------------------------------------------------- */
@@ -232,7 +238,7 @@ static int build_scat_one(gs_sim *s, uint32_t i)
                 uint32_t k = s->sgrid_index[q];
                 /* the image nearest the grain, computed from (k, image) alone
                  * so that every build gives the same bits */
-                double X = s->s.sub[2 * k], Y = s->s.sub[2 * k + 1];
+                double X = s->sgrid_xy[2 * (size_t)q], Y = s->sgrid_xy[2 * (size_t)q + 1];
                 X += L * gs_round((xi - X) / L);
                 Y += L * gs_round((yi - Y) / L);
                 double ddx = xi - X, ddy = yi - Y;
@@ -295,6 +301,13 @@ static int build_from_ref(gs_sim *s)
 {
     uint32_t n = s->s.n;
     if (build_pairs(s) || build_scat_all(s)) return -1;
+    /* room for every listed pair touching at once (the jump integrator's) */
+    if (s->pair_start[n] + 1 > s->cpair_cap) {
+        free(s->cpair_key);
+        s->cpair_cap = (size_t)s->pair_start[n] + 64;
+        s->cpair_key = malloc(s->cpair_cap * sizeof *s->cpair_key);
+        if (!s->cpair_key) return -1;
+    }
     /* both directions, for the free-flight certificates */
     size_t np = s->pair_start[n];
     if (2 * np > s->nbr_cap) {

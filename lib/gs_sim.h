@@ -111,14 +111,13 @@ typedef struct {
      * (0, 0, -g), alpha 0, omega constant) and it is not stepped until step
      * wake[i], when its state is computed from the anchor exactly
      * (gs_flight) and it is stepped again; wake[i] = 0 means awake.  The awake
-     * grains are act[0..nact), in index order at the start of each step, so
-     * that forces are summed in a fixed order.  Sleepers wait in a heap by
-     * wake step. */
+     * grains are act[0..nact).  Sleepers wait in a heap by wake step. */
     int jump;
     uint64_t *anchor, *wake;
     unsigned char *relies;        /* a sleeper's certificate assumed its free neighbours stay free */
-    uint32_t *act, nact;
-    int act_sorted;
+    uint32_t *act, nact;          /* in no particular order */
+    uint64_t *cpair_key;          /* this step's touching pairs (pair list entries) */
+    size_t cpair_cap;
     uint32_t *heap, *hpos, nheap; /* hpos[i]: i's place in heap, UINT32_MAX if none */
     uint64_t *hkey;               /* wake step of heap[p] */
     double *view_pos, *view_vel;  /* gs_sim_view's output, 3 n each */
@@ -131,6 +130,7 @@ typedef struct {
     double scell;
     uint32_t *sgrid_start;        /* ns*ns + 1 */
     uint32_t *sgrid_index;        /* nsub, sorted by cell */
+    double *sgrid_xy;             /* their centres in that order (read in sequence) */
 } gs_sim;
 
 /* Allocate work arrays and build the scatterer grid for s->s (n, nsub and
