@@ -3,6 +3,7 @@
 #   make                 build the library and every program into build/
 #   make check           build and run the whole test suite (TAP, via prove)
 #   make check SANITIZE=address,undefined   the same under sanitizers (build-san/)
+#   make stress          gransim driven to its edges, asserting it stays sane (tests/stress/, ~2 min)
 #   make fuzz            libFuzzer on the stream reader and the scene parser (clang)
 #   make demo            run the main pipeline on a small default scene (about a minute)
 #   make bench           speed measurements (not assertions), machine noted
@@ -45,7 +46,7 @@ TESTS := $(TEST_SRC:tests/%.c=$(O)/tests/%.t)
 BENCHES := $(BENCH_SRC:bench/%.c=$(O)/bench/%)
 
 .SECONDARY:
-.PHONY: all check check-long demo fuzz bench bad-inputs checkman install uninstall clean deps checkman
+.PHONY: all check check-long stress demo fuzz bench bad-inputs checkman install uninstall clean deps checkman
 all: $(O)/deps.ok $(O)/libgframe.a $(PROGS)
 
 # Headers we need and where they come from: install them when we can.
@@ -101,6 +102,13 @@ check: all $(TESTS)
 check-long: check
 	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f tests/long/*.sh
 	$(MAKE) -C pipelines PRESET=quick BIN=$(abspath $(BIN)) -j2
+
+# Numerical stability at the edges (tests/stress/README.md): e_n, Gamma, phi,
+# dt, mu and friction law, energy balance, far coordinates, a wedged grain.
+# Not part of check: about two minutes of simulations.
+stress: all
+	@command -v prove >/dev/null || { echo "make: prove (Debian package perl) is needed to run the tests" >&2; exit 1; }
+	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f tests/stress/*.sh
 
 bad-inputs: all
 	@bash mk/bad-inputs.sh $(abspath $(BIN))
