@@ -30,7 +30,7 @@ double gs_dt_limit(const gs_model *m, int k)
 {
     double w0 = sqrt(m->kappa[k] / m->meff[k]);
     double z = m->gamma[k] / (2 * sqrt(m->kappa[k] * m->meff[k]));
-    return 2 / w0 * (sqrt(1 + z * z) - z);
+    return 2 / w0 * (sqrt(1 + 4 * z * z) - 2 * z);
 }
 
 double gs_floor_z(const gs_model *m, double t) { return m->amplitude * sin(m->w * t); }

@@ -30,6 +30,11 @@
 /* The largest dt found to keep T_g, D and g(r) at contact within statistical
  * error of a t_n/400 run (make bench, work-precision table): t_n/20. */
 #define GS_DT_ACCURATE_DIV 20.0
+/* The largest unwrapped horizontal coordinate accepted in an initial
+ * state, cm: far beyond any trajectory of the study (50 s at 100 cm/s is
+ * 5000 cm), and where ulp(x) = 1.9e-9 cm is still below a step's motion at
+ * 0.01 cm/s (7e-9 cm); at 1e12 cm a grain at 10 cm/s would stand still. */
+#define GS_MAX_UNWRAPPED 1e7
 /* Plate separation h = 1.6 sigma_s + sigma_hs / 4 (section "Simulation"). */
 #define GS_PAPER_GAP (1.6 * GS_PAPER_SIGMA + GS_PAPER_SIGMA_HS / 4)
 
@@ -67,9 +72,12 @@ typedef struct {
  * ln^2 e_n) / t_n^2, gamma = -2 m_eff ln(e_n) / t_n (MODEL.md "Contacts"). */
 void gs_model_derive(gs_model *m);
 
-/* Largest stable time step of velocity Verlet for contact type k: the
- * central-difference limit of a damped oscillator, (2/w0)(sqrt(1+z^2) - z),
- * w0 = sqrt(kappa/m_eff), z = gamma / (2 sqrt(kappa m_eff)). */
+/* Largest stable time step of the step (gs_sim.h) for contact type k: the
+ * linear map of (x, v, a) that velocity Verlet with the velocity predictor v*
+ * = v + a dt makes of a damped oscillator has spectral radius 1 at
+ * (2/w0)(sqrt(1+4z^2) - 2z), w0 = sqrt(kappa/m_eff), z = gamma / (2
+ * sqrt(kappa m_eff)).  (The central-difference limit (2/w0)(sqrt(1+z^2) - z)
+ * is larger: the predictor damps with a velocity half a step late.) */
 double gs_dt_limit(const gs_model *m, int k);
 
 /* Plate (floor) height and velocity at time t: A sin(w t), A w cos(w t). */

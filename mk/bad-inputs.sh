@@ -66,6 +66,8 @@ try "--dt 1e-4 (past the stability limit)" "$BIN/gransim" --dt 1e-4 -o x.gfr
 try "--gap below sigma" "$BIN/gransim" --gap 0.3 -o x.gfr
 try "a substrate for another L" "$BIN/gransim" --substrate sub.gfr --L 5 -o x.gfr
 try "a damaged --init" "$BIN/gransim" --L 4 --n 10 --init truncated.gfr -o x.gfr
+printf '# L = 4\n# columns: t id x y z vx vy vz\n0 0 1000000000002 2 0.3 10 0 0\n' | "$BIN/gframe" pack --encoding f64 -o far.gfr
+try "--init with a grain at x = 1e12 cm" "$BIN/gransim" --L 4 --n 1 --init far.gfr -o x.gfr
 try "--restitution real --en 0.05" "$BIN/gransim" --restitution real --en 0.05 -o x.gfr
 try "--resume of a missing checkpoint" "$BIN/gransim" --resume missing.ckpt
 try "an unknown option" "$BIN/gransim" --frobnicate

@@ -235,6 +235,7 @@ int main(void)
         {"Gamma 3.5, e_n 0.36, dense (40 grains in L 4, phi 0.38)", 4, 3.5, 0.36, 40, 150, 1, 13},
         {"Gamma 7.2, e_n 0.36, no scatterers", 4, 7.2, 0.36, 24, 0, 1, 14},
         {"Gamma 3.5, e_n 0.36, L 8, 63 grains", 8, 3.5, 0.36, 63, 600, 1, 15},
+        {"Gamma 1, e_n 0.36, 8 grains settling on the scatterers", 4, 1.0, 0.36, 8, 256, 1, 16},
     };
     int ns = (int)(sizeof scenes / sizeof scenes[0]);
     for (int q = 0; q < ns; q++) test_certificates(&scenes[q], 100000);

@@ -258,7 +258,9 @@ static void resolve(run *r, const gt_opts *o)
     r->transient = gt_num(o, "transient", 0, 1e9);
     r->time = gt_num(o, "time", 0, 1e9);
     r->every = gt_num(o, "every", 0, 1e9);
-    if (!(r->every >= m->dt)) gt_usage("--every %g must be at least one time step (%g s)", r->every, m->dt);
+    /* a relative slack of 1e-9: --every 7.1e-7 is the default dt = t_n/100 = 7.100000000000001e-7 */
+    if (!(r->every >= m->dt * (1 - 1e-9)))
+        gt_usage("--every %.9g must be at least one time step (%.9g s)", r->every, m->dt);
     r->nframes = (uint64_t)floor(r->time / r->every * (1 + 1e-12)) + 1;
     double total = (r->transient + r->time) / m->dt;
     if (total > 9e18) gt_usage("the run needs more than 2^63 steps");
@@ -461,6 +463,12 @@ static void load_init(run *r, const char *path)
         double z = s->pos[3 * i + 2];
         if (z < 0 || z > md->gap)
             gt_die("%s: grain %u is at z = %g, outside the plates [0, %g]", path, i, z, md->gap);
+        /* unwrapped coordinates this far out would round a slow grain's
+         * step away (gs_model.h) */
+        for (int c = 0; c < 2; c++)
+            if (fabs(s->pos[3 * i + c]) > GS_MAX_UNWRAPPED)
+                gt_die("%s: grain %u is at %c = %g cm, beyond +-%g cm, where a step's motion is lost to rounding: "
+                       "wrap the positions into the box", path, i, "xy"[c], s->pos[3 * i + c], GS_MAX_UNWRAPPED);
     }
     /* only the first frame is used, but a damaged stream is refused, as a
      * damaged substrate is: read on to the end without decoding */

@@ -77,6 +77,6 @@ ok $? "capped law, settled in the hollow (at $capped_hpos): force flips at $capp
 # the value a user reads in the report, --every 7.1e-7, falls one ulp short.
 sim everydt --L 4 --n 1 --init slide.init.gfr --gamma 0 --transient 0 --time 1e-5 --every 7.1e-7 -q
 s=$?
-todo $s "--every 7.1e-7 with the default dt (reported as 7.1e-07 s): accepted (exit $s: $(head -1 everydt.err))" "the check every >= dt has no slack for the rounding of t_n/100, and its message prints both as 7.1e-07"
+ok $s "--every 7.1e-7 with the default dt (t_n/100 = 7.100000000000001e-07 s in binary): accepted (exit $s)"
 
 finish

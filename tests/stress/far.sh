@@ -74,7 +74,7 @@ printf '# L = 4\n# columns: t id x y z vx vy vz\n0 0 1000000000002 2 0.3 10 0 0\
 "$G" pack --encoding f64 -o huge.init.gfr huge.in
 sim hugeq --L 4 --n 1 --init huge.init.gfr --transient 0 --time 0.01 --every 0.005 -q
 s=$?
-[ $s -eq 1 ] && one_line hugeq "beyond the quant encoding's range"
+[ $s -eq 1 ] && one_line hugeq "a step's motion is lost to rounding"
 ok $? "x ~ 1e12 cm with the default quant encoding: refused, exit $s: $(grep "^gransim: " hugeq.err)"
 sim hugef --L 4 --n 1 --init huge.init.gfr --transient 0 --time 0.01 --every 0.005 --encoding f64
 s=$?
@@ -84,6 +84,6 @@ want=$(tail -1 hugef.txt | awk '{ printf "%.6g", 10 * $1 }')
 warned=$(grep -v '^gransim: [0-9]* grains\|nominal e_n\|contacts per step\|steps in\|grain-steps' hugef.err | head -1)
 note "x ~ 1e12 cm, --encoding f64: exit $s, moved $moved cm in 0.01 s at 10 cm/s (free flight: $want cm); warning: ${warned:-none}"
 { [ $s -ne 0 ] || [ -n "$warned" ] || awk -v m="$moved" -v w="$want" 'BEGIN { exit !(m > 0.99 * w && m < 1.01 * w) }'; }
-todo $? "x ~ 1e12 cm, --encoding f64: refused, warned about, or moving right (moved $moved cm, free flight $want cm; exit $s)" "gransim accepts unwrapped coordinates where a step's motion is below ulp(x)/2 and the grain freezes"
+ok $? "x ~ 1e12 cm, --encoding f64: refused, warned about, or moving right (moved $moved cm, free flight $want cm; exit $s: $(grep -m1 "^gransim: " hugef.err))"
 
 finish

@@ -25,8 +25,11 @@ function damping(meff, en) { return -2 * meff * log(en) / TN }
 # Undamped frequency w0 and damping ratio z; neither depends on m_eff.
 function w0(en) { return sqrt(kappa(MASS, en) / MASS) }
 function zeta(en) { return damping(MASS, en) / (2 * sqrt(kappa(MASS, en) * MASS)) }
-# gransim(1): a time step past (2/w0)(sqrt(1+z^2) - z) is refused.
-function dt_documented(en,   z) { z = zeta(en); return 2 / w0(en) * (sqrt(1 + z * z) - z) }
+# gransim(1): a time step past (2/w0)(sqrt(1+4z^2) - 2z) is refused.
+function dt_documented(en,   z) { z = zeta(en); return 2 / w0(en) * (sqrt(1 + 4 * z * z) - 2 * z) }
+# The central-difference limit (the one gransim documented until the step
+# map below showed it too large): (2/w0)(sqrt(1+z^2) - z).
+function dt_central(en,   z) { z = zeta(en); return 2 / w0(en) * (sqrt(1 + z * z) - z) }
 # The same limit for the step of MODEL.md applied to the contact ODE
 # x'' = -w0^2 x - 2 z w0 x': with the predicted velocity v* = v + a dt in the
 # force, the step maps (x, v, a) linearly, and its characteristic polynomial

@@ -2,25 +2,25 @@
 # timestep.sh -- dt at and past the stability limit.  TAP for prove (make
 # stress).
 #
-# gransim(1): a time step past the stability limit (2/w0)(sqrt(1 + z^2) - z)
-# of any contact type present (w0 = sqrt(kappa/m_eff), z the damping ratio)
-# is refused.  The limit is computed here from MODEL.md's kappa and gamma
-# (model.awk): for the defaults the smallest is that of e_n 0.36, sphere-
-# sphere, 0.446 t_n.  At the limit and just past it the run must be refused
-# with exit status 2 and one line naming the stability limit; just below it
-# is accepted (with the warning for a dt above t_n/20).  Only the types
-# present count: a scatterer limit below the others applies with a substrate
-# and not without one.
+# gransim(1): a time step past the stability limit (2/w0)(sqrt(1 + 4 z^2) -
+# 2 z) of any contact type present (w0 = sqrt(kappa/m_eff), z the damping
+# ratio) is refused.  The limit is computed here from MODEL.md's kappa and
+# gamma (model.awk): for the defaults the smallest is that of e_n 0.36,
+# sphere-sphere, 0.337 t_n.  At the limit and just past it the run must be
+# refused with exit status 2 and one line naming the stability limit; just
+# below it is accepted (with the warning for a dt above t_n/20).  Only the
+# types present count: a scatterer limit below the others applies with a
+# substrate and not without one.
 #
-# Whether that limit is the integrator's: applied to the contact ODE x'' =
-# -w0^2 x - 2 z w0 x', MODEL.md's step (velocity Verlet whose force takes the
+# That the limit is the integrator's: applied to the contact ODE x'' = -w0^2
+# x - 2 z w0 x', MODEL.md's step (velocity Verlet whose force takes the
 # predicted velocity v* = v + a dt) is a linear map of (x, v, a).  Its
 # spectral radius is measured here by power iteration, and its
 # characteristic polynomial at lambda = -1, 4 - 8 z w0 dt - (w0 dt)^2, gives
-# the limit in closed form: (2/w0)(sqrt(1 + 4 z^2) - 2 z), 0.337 t_n for e_n
-# 0.36 (the documented formula is that of a scheme whose damping sees the
-# half-step velocity).  Between the two limits contacts amplify instead of
-# damping; the runs below show what that does to a gas.
+# the limit in closed form.  (gransim once documented the central-difference
+# limit (2/w0)(sqrt(1 + z^2) - z), 0.446 t_n, a scheme whose damping sees the
+# half-step velocity: between the two limits contacts amplify instead of
+# damping.)
 
 . "$(dirname "$0")/stress.bash"
 substrate
@@ -68,7 +68,10 @@ rho_past=$(calc "step_radius(0.36, $true_lim * (1 + 1e-3))")
 cmp_le "$rho_true" 1 && cmp_le 1 "$rho_past"
 ok $? "the step map of a contact (e_n 0.36): spectral radius $(printf %.5f "$rho_true") at 0.999 and $(printf %.5f "$rho_past") at 1.001 times (2/w0)(sqrt(1+4z^2) - 2z) = $(fmt "$true_lim") s ($(fmt "$(calc "$true_lim / TN")") t_n)"
 cmp_le "$rho_below" 1
-todo $? "dt just below the documented limit is inside the integrator's stability region (spectral radius $(fmt "$rho_below"), at most 1 wanted)" "gransim's limit (2/w0)(sqrt(1+z^2) - z) is not that of its step, (2/w0)(sqrt(1+4z^2) - 2z)"
+ok $? "dt just below the documented limit is inside the integrator's stability region (spectral radius $(fmt "$rho_below"), at most 1)"
+rho_central=$(calc "step_radius(0.36, dt_central(0.36) * (1 - 1e-9))")
+cmp_le 1.5 "$rho_central"
+ok $? "the central-difference limit $(fmt "$(calc "dt_central(0.36)")") s ($(fmt "$(calc "dt_central(0.36) / TN")") t_n) is not: spectral radius $(fmt "$rho_central") just below it, so it must not be the one refused"
 
 # A gas at both: 16 grains over scatterers, Gamma 3.5, 1 s.
 A=$(calc "amplitude(3.5)")
