@@ -36,31 +36,48 @@ static double fall_time(double gap, double b, double g)
     return b > 0 ? gap / b : INFINITY;
 }
 
-double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf)
+/* Two bounds on how fast a gap to the floor (or to something on it) can
+ * close, each valid alone, so the later time of the two holds:
+ *  - lab frame: the grain falls by its speed and g tau^2/2, the floor rises
+ *    by at most A w tau;
+ *  - floor frame: the floor's height is A sin(w t), whose second derivative
+ *    is at most A w^2, so it moves by v_f tau plus at most A w^2 tau^2/2:
+ *    the gap closes at the grain's speed relative to the floor, u = v - v_f,
+ *    plus G tau^2/2 with G = g + A w^2.  Much the better for grains moving
+ *    with the floor (resting, hopping, carried on the scatterers). */
+static double floor_gap_time(double gap, double closing_lab, double g, double closing_floor, double G)
+{
+    return gs_hi(fall_time(gap, closing_lab, g), fall_time(gap, closing_floor, G));
+}
+
+double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
 {
     const gs_model *m = &s->m;
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
-    double aw = m->amplitude * m->w, g = m->gravity;
+    double aw = m->amplitude * m->w, aw2 = aw * m->w, g = m->gravity, G = g + aw2;
     /* slack: positions are integrated, not exact; keep far from equality */
     double eps = 1e-9 * m->sigma;
-    double h = x[2] - zf;
+    double h = x[2] - zf, uz = v[2] - vzf; /* height and vertical speed relative to the floor */
     double down = gs_hi(0, -v[2]) + aw, up = gs_hi(0, v[2]) + aw;
-    double t = fall_time(h - m->radius - eps, down, g);
+    double t = floor_gap_time(h - m->radius - eps, down, g, -uz, G);
+    /* the ceiling: closing at u_z, the ceiling's own lag at most (A w^2 - g)
+     * tau^2/2 ahead of the grain's fall when the drive beats gravity */
     double tc = m->gap - h - m->radius - eps;
-    t = gs_lo(t, tc <= 0 ? 0 : (up > 0 ? tc / up : INFINITY));
+    t = gs_lo(t, tc <= 0 ? 0 : gs_hi(up > 0 ? tc / up : INFINITY, fall_time(tc, uz, gs_hi(0, aw2 - g))));
     if (s->s.nsub) {
-        double tv = fall_time(h - m->rc_scat - eps, down, g);
+        double tv = floor_gap_time(h - m->rc_scat - eps, down, g, -uz, G);
         if (tv < t) {
             /* Scatterer k, on the floor plane, is at r0 = x - X_k now.  The
              * grain moves by v tau - g tau^2/2 z and the floor by at most
              * A w tau, so |r(tau)| >= |r0 + v tau| - g tau^2/2 - A w tau >=
              * r0 + (r0/|r0| . v) tau - g tau^2/2 - A w tau (Cauchy-Schwarz):
              * a gap closed at A w - r^.v plus the fall, which a grain moving
-             * away closes slowly or never.  Horizontally, |d(tau)| >= d0 +
-             * (d^.v) tau.  Contact needs both gaps closed: the later of the
-             * two, for the earliest scatterer. */
+             * away closes slowly or never; or, in the floor's frame, at
+             * -r^.u plus G tau^2/2 (floor_gap_time).  Horizontally,
+             * |d(tau)| >= d0 + (d^.v) tau.  Contact needs both gaps closed:
+             * the later of the two, for the earliest scatterer. */
             double vh = sqrt(v[0] * v[0] + v[1] * v[1]);
-            double vr = sqrt(vh * vh + v[2] * v[2]) + aw, th = INFINITY;
+            double vr = sqrt(vh * vh + v[2] * v[2]) + aw, ur = sqrt(vh * vh + uz * uz), th = INFINITY;
             const gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
             /* Every scatterer not listed is at least rc + skin_scat/2 away
              * (the list holds those within rc + skin_scat of sref, and the
@@ -69,7 +86,7 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf)
              * when the list was made. */
             double dc = m->rc_scat + 0.5 * s->skin_scat;
             double gh = dc - m->rc_scat - eps, g3 = sqrt(dc * dc + h * h) - m->rc_scat - eps;
-            th = gs_hi(vh > 0 ? gh / vh : INFINITY, fall_time(g3, vr, g));
+            th = gs_hi(vh > 0 ? gh / vh : INFINITY, floor_gap_time(g3, vr, g, ur, G));
             double rc = m->rc_scat;
             for (uint32_t q = 0; q < s->scat_count[i]; q++) {
                 double dx = x[0] - list[q].x, dy = x[1] - list[q].y, dh2 = dx * dx + dy * dy;
@@ -81,8 +98,8 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf)
                 double closing_h = -(dx * v[0] + dy * v[1]) / dh;
                 double tq = gq <= 0 ? 0 : (closing_h > 0 ? gq / closing_h : INFINITY);
                 if (tq >= th) continue;
-                double closing_3 = aw - (dx * v[0] + dy * v[1] + h * v[2]) / r3;
-                tq = gs_hi(tq, fall_time(g3q, closing_3, g));
+                double rv = (dx * v[0] + dy * v[1]) / r3;
+                tq = gs_hi(tq, floor_gap_time(g3q, aw - rv - h * v[2] / r3, g, -rv - h * uz / r3, G));
                 if (tq < th) th = tq;
             }
             t = gs_lo(t, gs_hi(tv, th));
@@ -109,10 +126,10 @@ static double free_pair_time(double gap, const double d[3], double r, const doub
     return gap <= 0 ? 0 : (closing > 0 ? gap / closing : INFINITY);
 }
 
-double gs_free_time(const gs_sim *s, uint32_t i, double zf)
+double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
 {
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
-    double t = gs_wall_free_time(s, i, zf), slack = 1e-9 * s->m.sigma;
+    double t = gs_wall_free_time(s, i, zf, vzf), slack = 1e-9 * s->m.sigma;
     for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1] && t > 0; q++) {
         uint32_t j = s->nbr[q];
         double xj[3], vj[3], d[3];
@@ -154,7 +171,7 @@ static double energy_free_time(const gs_sim *s, double gap, double speed_i, uint
 double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int *relies)
 {
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
-    double tw = gs_wall_free_time(s, i, zf), tx = tw, te = tw;
+    double tw = gs_wall_free_time(s, i, zf, vzf), tx = tw, te = tw;
     double speed_i = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1] && te > 0; q++) {
         uint32_t j = s->nbr[q];
@@ -180,7 +197,8 @@ void gs_freeflight_update(gs_sim *s)
     uint32_t n = s->s.n;
     uint64_t step = s->s.step;
     uint64_t *ns = s->next_search;
-    double dt = s->m.dt, zf = gs_floor_z(&s->m, (double)step * dt);
+    double dt = s->m.dt, zf, vzf;
+    gs_floor_motion(&s->m, (double)step * dt, &zf, &vzf);
     /* Touched grains change course: they and their neighbours (whose
      * certificates assumed their free flight) are searched next step. */
     for (uint32_t t = 0; t < s->ntouched; t++) {
@@ -193,7 +211,7 @@ void gs_freeflight_update(gs_sim *s)
      * steps step+1 .. step+k are contact-free, with one step of margin. */
     for (uint32_t i = 0; i < n; i++) {
         if (ns[i] > step || s->touched[i]) continue;
-        double t = gs_free_time(s, i, zf);
+        double t = gs_free_time(s, i, zf, vzf);
         double k = gs_floor(t / dt) - 1;
         if (k < 1) continue;
         if (k > 1e9) k = 1e9;

@@ -185,6 +185,7 @@ static void certify(gs_sim *s, double zf, double vzf)
             double k = gs_floor(t / dt) - 1;
             if (k >= 1) {
                 if (k > 1e12) k = 1e12;
+                s->c.sleeps++;
                 s->anchor[i] = step;
                 s->relies[i] = (unsigned char)relies;
                 s->wake[i] = step + (uint64_t)k + 1; /* steps step+1 .. step+k are free */

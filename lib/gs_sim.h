@@ -25,6 +25,7 @@ typedef struct {
     uint64_t grain_steps_in_contact;    /* grain-steps with any contact */
     uint64_t grain_steps;
     uint64_t grain_steps_searched;      /* grain-steps whose contacts were searched */
+    uint64_t sleeps;                    /* certificates that put a grain to sleep (jump) */
 } gs_counters;
 
 /* What stopped a step. */

@@ -87,10 +87,10 @@ static inline void gs_current(const gs_sim *s, uint32_t j, double x[3], double v
 }
 
 /* Seconds grain i is certain to touch nothing, from now (gs_freeflight.c):
- * plates and scatterers alone; and those with the neighbours in free flight
+ * (floor at height zf, moving at vzf) plates and scatterers alone; and those with the neighbours in free flight
  * at their present velocities. */
-double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf);
-double gs_free_time(const gs_sim *s, uint32_t i, double zf);
+double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf);
+double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf);
 /* The jump integrator's: the neighbours bounded either way (see the source);
  * *relies is set when the certificate holds only while the neighbours now in
  * free flight stay so. */

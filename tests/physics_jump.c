@@ -3,7 +3,7 @@
  * 1. Certificates are never wrong.  After every step, every sleeping grain's
  *    state is computed from its anchor and checked, by brute force against
  *    every plate, scatterer and grain, for an overlap: one would be a contact
- *    the integrator missed.  Scenes: the paper's law at Gamma 3.5 and 7.2,
+ *    the integrator missed.  Scenes: the paper's law at Gamma 1, 3.5, 7.2 and 20,
  *    e_n 0.36 and 1, with and without scatterers, dense and dilute.
  * 2. Only rounding differs.  From one initial state, the jump and plain runs
  *    are compared step by step; so are two plain runs whose initial x differ
@@ -236,6 +236,8 @@ int main(void)
         {"Gamma 7.2, e_n 0.36, no scatterers", 4, 7.2, 0.36, 24, 0, 1, 14},
         {"Gamma 3.5, e_n 0.36, L 8, 63 grains", 8, 3.5, 0.36, 63, 600, 1, 15},
         {"Gamma 1, e_n 0.36, 8 grains settling on the scatterers", 4, 1.0, 0.36, 8, 256, 1, 16},
+        {"Gamma 20, e_n 0.36 (the plates at 52 cm/s)", 4, 20.0, 0.36, 24, 150, 1, 17},
+        {"Gamma 20, e_n 1, no scatterers", 4, 20.0, 1.0, 24, 0, 1, 18},
     };
     int ns = (int)(sizeof scenes / sizeof scenes[0]);
     for (int q = 0; q < ns; q++) test_certificates(&scenes[q], 100000);
