@@ -113,6 +113,10 @@ done
 echo "(ns: per grain-step; max RSS: the whole process, frames written every 0.01 s)"
 
 echo
+echo "== simulator: the paper preset projected, and two realisations at once"
+sh "$HERE/paper_projection.sh" "$BIN" "$D/proj"
+
+echo
 echo "== analysis tools against decompression alone and MDAnalysis (each makes its trajectory once)"
 for b in msd vdf rdf; do
     echo "-- $b"
