@@ -161,6 +161,7 @@ static void certify(gs_sim *s, double zf, double vzf)
     uint64_t step = s->s.step;
     double dt = s->m.dt;
     unsigned char *keep = s->mark;
+    uint32_t woken = s->nact; /* those woken below are appended from here */
     for (uint32_t t = 0; t < s->ntouched; t++) {
         uint32_t i = s->tlist[t];
         keep[i] = 1;
@@ -176,6 +177,10 @@ static void certify(gs_sim *s, double zf, double vzf)
             if (sph) keep[j] = 1;
         }
     }
+    /* a grain woken here may have slept farther than skin_scat/2 from where
+     * its scatterer list was made: refresh it before it is certified */
+    if (gs_scat_refresh_stale(s, s->act + woken, s->nact - woken) && !s->fail.code)
+        s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
     uint32_t na = 0;
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
