@@ -12,6 +12,8 @@
 # make -j N runs N at once.  Every output is written to a temporary name and
 # moved into place, so an interrupted make never leaves a half-written target.
 
+# `make` alone builds everything (the run rules below come first)
+.DEFAULT_GOAL := all
 PRESET ?= quick
 include presets/$(PRESET).mk
 BIN ?= $(abspath ../build/bin)

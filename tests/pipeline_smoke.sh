@@ -24,6 +24,9 @@ grep -q '^## 3. Diffusion coefficient' "$tmp/REPORT.md" && grep -q '^## 11\.' "$
 ok $? "the report covers the findings 1 to 11"
 [ -z "$($M -n all 2>/dev/null)" ]
 ok $? "a second make has nothing to do"
+plan=$($M -n RDF_OPTS="--bin 0.05" 2>/dev/null)
+echo "$plan" | grep -q 'bin/rdf' && [ "$plan" = "$($M -n all RDF_OPTS="--bin 0.05" 2>/dev/null)" ]
+ok $? "make with no target plans what make all plans (the default goal is every figure and the report)"
 plan=$($M -n all RDF_OPTS="--bin 0.05" 2>/dev/null)
 echo "$plan" | grep -q 'bin/rdf' && ! echo "$plan" | grep -q 'bin/gransim'
 ok $? "changing an rdf option reruns rdf and no simulation"
