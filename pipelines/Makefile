@@ -18,6 +18,8 @@ PRESET ?= quick
 include presets/$(PRESET).mk
 BIN ?= $(abspath ../build/bin)
 OUT ?= out/$(PRESET)
+# set before `all` names it as a prerequisite
+REPORT ?= REPORT.md
 SHELL := /bin/sh
 
 # ---- parameters in plain view -------------------------------------------
@@ -223,7 +225,6 @@ $(FIG)/fig11.png: $(FIG)/fig11.dat plot/rdf.gp
 	$(GP) -e "data='$<'; nb=$(words $(FIG11)); title='fig. 11: tails of g(r), Gamma $(GA1)'; ymin=0.9; ymax=1.1; xmax=0" plot/rdf.gp > $@.tmp && mv $@.tmp $@
 
 # ---- the report --------------------------------------------------------------
-REPORT ?= REPORT.md
 report: $(REPORT)
 $(REPORT): $(FIG)/fig3.dat $(FIG)/fig4.dat $(FIG)/fig5.dat $(FIG)/fig6.dat $(FIG)/fig7.dat $(FIG)/fig8.dat \
            $(FIG)/fig9.dat $(FIG)/fig10.dat $(FIG)/fig11.dat $(FIG)/fig2.dat report.sh

@@ -27,6 +27,10 @@ ok $? "a second make has nothing to do"
 plan=$($M -n RDF_OPTS="--bin 0.05" 2>/dev/null)
 echo "$plan" | grep -q 'bin/rdf' && [ "$plan" = "$($M -n all RDF_OPTS="--bin 0.05" 2>/dev/null)" ]
 ok $? "make with no target plans what make all plans (the default goal is every figure and the report)"
+# without REPORT=, all must still name the report (pipelines/REPORT.md, older
+# than the figures just made: a dry run plans to rewrite it)
+make -s -C "$TOP/pipelines" PRESET=smoke BIN="$BIN" OUT="$tmp/out" -n all 2>/dev/null | grep -q 'report\.sh'
+ok $? "make all includes the report when REPORT is not given"
 plan=$($M -n all RDF_OPTS="--bin 0.05" 2>/dev/null)
 echo "$plan" | grep -q 'bin/rdf' && ! echo "$plan" | grep -q 'bin/gransim'
 ok $? "changing an rdf option reruns rdf and no simulation"
