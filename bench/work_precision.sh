@@ -55,13 +55,14 @@ awk 'NR == FNR { if ($1 == 400 && $2 == "plain") { T = $4; sT = $5; Dr = $6; sD 
       if (ref) printf "t_n/%-4s %-6s %9.3f  %-22s %-22s %-22s\n", $1, $2, $3, "(reference)", "", ""
       else printf "t_n/%-4s %-6s %9.3f  %+9.4f (%7.4f)    %+9.4f (%7.4f)    %+9.4f (%7.4f)\n", $1, $2, $3,
              ($4 - T) / T, st, ($6 - Dr) / Dr, sd, ($8 - G) / G, sg
-      if (!ref && $1 != 400 && abs(($4 - T) / T) < st && abs(($6 - Dr) / Dr) < sd && abs(($8 - G) / G) < sg) ok[$2, $1] = 1 }
+      # within 2 errors: single 4 s runs scatter by 1-2 errors at any dt
+      if (!ref && $1 != 400 && abs(($4 - T) / T) < 2 * st && abs(($6 - Dr) / Dr) < 2 * sd && abs(($8 - G) / G) < 2 * sg) ok[$2, $1] = 1 }
     function abs(x) { return x < 0 ? -x : x }
     END { split("plain jump", ii, " ")
           for (k = 1; k <= 2; k++) { best = ""
               for (key in ok) { split(key, p, SUBSEP); if (p[1] == ii[k] && (best == "" || p[2] + 0 < best + 0)) best = p[2] }
-              if (best != "") printf "%s: largest dt whose T_g, D and g(r)-contact differences stay within 1 statistical error: t_n/%s\n", ii[k], best
-              else printf "%s: no dt above t_n/400 keeps every difference within 1 statistical error\n", ii[k] } }' \
+              if (best != "") printf "%s: largest dt whose T_g, D and g(r)-contact differences stay within 2 statistical errors: t_n/%s\n", ii[k], best
+              else printf "%s: no dt above t_n/400 keeps every difference within 2 statistical errors\n", ii[k] } }' \
     "$D/raw.txt" "$D/raw.txt" | tee "$BB/work-precision.txt"
 if command -v gnuplot >/dev/null 2>&1; then
     awk '!/^#/ { sub("1/", "", $1); print $1, $3 }' "$D/restitution.txt" | sort -k1,1 > "$D/rest.sorted"
