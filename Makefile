@@ -5,7 +5,7 @@
 #   make check SANITIZE=address,undefined   the same under sanitizers (build-san/)
 #   make stress          gransim driven to its edges, asserting it stays sane (tests/stress/, ~2 min)
 #   make fuzz            libFuzzer on the stream reader and the scene parser (clang)
-#   make demo            run the main pipeline on a small default scene (about a minute)
+#   make demo            run the main pipeline on a small default scene (seconds once built)
 #   make bench           speed measurements (not assertions), machine noted
 #   make install PREFIX=/usr/local   programs, libgframe, header, pkg-config, man pages
 #   make clean

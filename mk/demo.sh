@@ -1,6 +1,6 @@
 #!/bin/sh
 # make demo: the main pipeline end to end on a small default scene, in about
-# a minute: a substrate, a run of the paper's scene into a file, and what the
+# seconds: a substrate, a run of the paper's scene into a file, and what the
 # suite computes from it.
 set -eu
 BIN=$1
