@@ -1,5 +1,5 @@
 #!/bin/sh
-# make demo: the main pipeline end to end on a small default scene, in about
+# make demo: the main pipeline end to end on a small default scene, in
 # seconds: a substrate, a run of the paper's scene into a file, and what the
 # suite computes from it.
 set -eu
