@@ -11,14 +11,17 @@
  * valid without looking at it).  It is woken
  *   - when its certificate runs out: its state one step before is computed
  *     from the anchor, and the step moves and searches it as any grain;
- *   - when a neighbour is touched (the certificate counted on that
- *     neighbour's free flight): its state now is computed, and it is
- *     searched from the next step on;
- *   - when the lists are rebuilt, with every other grain.
+ *   - when a neighbour has a grain-grain contact (nothing then bounds where
+ *     it goes), or any contact if the certificate counted on that
+ *     neighbour's free flight (relies[]): its state now is computed, its
+ *     scatterer list refreshed if it moved too far, and it is searched from
+ *     the next step on;
+ *   - when the pair lists are rebuilt, with every other grain.
  * The result differs from the plain integrator's only by rounding: the
  * closed form rounds differently from step-by-step sums.  Everything here
- * depends only on the state, the lists and wake[] (checkpointed), never on
- * the order of the queue, so a resumed run gives the same bits.
+ * depends only on the state, the lists, wake[], anchor[] and relies[] (all
+ * checkpointed), never on the order of the queue or of the awake list, so a
+ * resumed run gives the same bits.
  */
 #include <math.h>
 #include <stdlib.h>
