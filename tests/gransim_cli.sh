@@ -60,6 +60,15 @@ near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d
 }
 # a short run: 16 grains (phi 0.15), three frames
 BASE=(--L 4 --substrate sub.gfr --transient 0 --time 0.01 --every 0.005 -o out.gfr)
+# a contact far shorter than t_n (--restitution real near its floor needs a
+# tiny nominal e_n) is warned about; the defaults are not
+"$S" "${BASE[@]}" --n 2 --restitution real --en 0.14 2>short.err >/dev/null
+s=$?
+[ $s -eq 0 ] && grep -q '^gransim: sphere-sphere contacts last only [0-9.]* steps' short.err
+ok $? "--restitution real --en 0.14 runs (exit $s) and warns: $(grep -o "last only [0-9.]* steps" short.err | head -1)"
+"$S" "${BASE[@]}" --n 2 2>default.err >/dev/null
+! grep -q 'contacts last only' default.err
+ok $? "the defaults give no such warning"
 
 # refused STATUS PATTERN DESCRIPTION ARGS...: gransim ARGS exits STATUS with
 # exactly one stderr line, starting 'gransim: ' and matching PATTERN (plus

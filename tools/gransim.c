@@ -252,7 +252,7 @@ static void resolve(run *r, const gt_opts *o)
         if (k == GS_SCATTERER && !r->sim.s.nsub) continue;
         double lim = gs_dt_limit(m, k);
         if (m->dt >= lim)
-            gt_usage("--dt %g is beyond the stability limit %.3g s of %s contacts (t_n = %g s; use dt <= t_n/10)",
+            gt_usage("--dt %.9g is beyond the stability limit %.9g s of %s contacts (t_n = %g s; use dt <= t_n/10)",
                      m->dt, lim, type_name[k], m->tn);
     }
     r->transient = gt_num(o, "transient", 0, 1e9);
@@ -754,6 +754,12 @@ static void report_start(const run *r)
         gs_clamped_restitution(m->tn, m->en[k], &e, &tc);
         gt_warn("%s%s: nominal e_n %.4g gives restitution %.4f, contact %.3f t_n", type_name[k],
                 k == GS_FLOOR ? " and ceiling" : "", m->en[k], e, tc / m->tn);
+        /* a clamped contact far shorter than t_n (a tiny nominal e_n) is as
+         * coarsely resolved as a coarse dt, though dt itself is fine */
+        if (m->dt <= m->tn / GS_DT_ACCURATE_DIV && tc / m->dt < GS_DT_ACCURATE_DIV)
+            gt_warn("%s contacts last only %.1f steps (fewer than the %g of a t_n/%g step): their restitution is "
+                    "coarsely resolved; use a smaller dt", type_name[k], tc / m->dt, GS_DT_ACCURATE_DIV,
+                    GS_DT_ACCURATE_DIV);
     }
 }
 
