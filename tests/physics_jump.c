@@ -4,7 +4,8 @@
  *    state is computed from its anchor and checked, by brute force against
  *    every plate, scatterer and grain, for an overlap: one would be a contact
  *    the integrator missed.  Scenes: the paper's law at Gamma 1, 3.5, 7.2 and 20,
- *    e_n 0.36 and 1, with and without scatterers, dense and dilute.
+ *    e_n 0.36 and 1, with and without scatterers, dense and dilute, and with
+ *    the pure Coulomb law, whose chatter must not defeat the energy bound.
  * 2. Only rounding differs.  From one initial state, the jump and plain runs
  *    are compared step by step; so are two plain runs whose initial x differ
  *    by one ulp.  Both differences start at rounding level and grow with the
@@ -39,6 +40,7 @@ typedef struct {
     uint32_t n, nsub;
     int jump;
     unsigned seed;
+    int pure; /* the pure Coulomb law instead of the capped one */
 } scene;
 
 static double min_image(double d, double L) { return d - L * nearbyint(d / L); }
@@ -60,7 +62,7 @@ static void setup(gs_sim *s, const scene *sc, int jump)
     m->en[GS_FLOOR] = m->en[GS_CEILING] = GS_PAPER_EN_PLATE;
     for (int k = 0; k < GS_NTYPES; k++) m->mu[k] = GS_PAPER_MU;
     m->sigma_hs = SIGMA_HS;
-    m->friction = GS_FRICTION_CAPPED;
+    m->friction = sc->pure ? GS_FRICTION_PURE : GS_FRICTION_CAPPED;
     gs_model_derive(m);
     uint32_t n = sc->n;
     s->s.n = n;
@@ -230,14 +232,15 @@ static void test_contacts(const scene *sc, long nsteps)
 int main(void)
 {
     const scene scenes[] = {
-        {"paper law, Gamma 3.5, e_n 0.36, L 4, 24 grains", 4, 3.5, 0.36, 24, 150, 1, 11},
-        {"Gamma 7.2, e_n 1", 4, 7.2, 1.0, 24, 150, 1, 12},
-        {"Gamma 3.5, e_n 0.36, dense (40 grains in L 4, phi 0.38)", 4, 3.5, 0.36, 40, 150, 1, 13},
-        {"Gamma 7.2, e_n 0.36, no scatterers", 4, 7.2, 0.36, 24, 0, 1, 14},
-        {"Gamma 3.5, e_n 0.36, L 8, 63 grains", 8, 3.5, 0.36, 63, 600, 1, 15},
-        {"Gamma 1, e_n 0.36, 8 grains settling on the scatterers", 4, 1.0, 0.36, 8, 256, 1, 16},
-        {"Gamma 20, e_n 0.36 (the plates at 52 cm/s)", 4, 20.0, 0.36, 24, 150, 1, 17},
-        {"Gamma 20, e_n 1, no scatterers", 4, 20.0, 1.0, 24, 0, 1, 18},
+        {"paper law, Gamma 3.5, e_n 0.36, L 4, 24 grains", 4, 3.5, 0.36, 24, 150, 1, 11, 0},
+        {"Gamma 7.2, e_n 1", 4, 7.2, 1.0, 24, 150, 1, 12, 0},
+        {"Gamma 3.5, e_n 0.36, dense (40 grains in L 4, phi 0.38)", 4, 3.5, 0.36, 40, 150, 1, 13, 0},
+        {"Gamma 7.2, e_n 0.36, no scatterers", 4, 7.2, 0.36, 24, 0, 1, 14, 0},
+        {"Gamma 3.5, e_n 0.36, L 8, 63 grains", 8, 3.5, 0.36, 63, 600, 1, 15, 0},
+        {"Gamma 1, e_n 0.36, 8 grains settling on the scatterers", 4, 1.0, 0.36, 8, 256, 1, 16, 0},
+        {"Gamma 20, e_n 0.36 (the plates at 52 cm/s)", 4, 20.0, 0.36, 24, 150, 1, 17, 0},
+        {"Gamma 20, e_n 1, no scatterers", 4, 20.0, 1.0, 24, 0, 1, 18, 0},
+        {"Gamma 3.5, e_n 0.36, the pure Coulomb law (chatter)", 4, 3.5, 0.36, 24, 150, 1, 19, 1},
     };
     int ns = (int)(sizeof scenes / sizeof scenes[0]);
     for (int q = 0; q < ns; q++) test_certificates(&scenes[q], 100000);
