@@ -24,6 +24,10 @@
 #include "gs_sim.h"
 #include "gs_step.h"
 
+/* Slack taken off every gap: positions are integrated, not exact; keep far
+ * from equality. */
+static double slack(const gs_model *m) { return 1e-9 * m->sigma; }
+
 /* Time for a gap to close against a fall of b t + g t^2 / 2 (g >= 0). */
 static double fall_time(double gap, double b, double g)
 {
@@ -55,8 +59,7 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
     const gs_model *m = &s->m;
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
     double aw = m->amplitude * m->w, aw2 = aw * m->w, g = m->gravity, G = g + aw2;
-    /* slack: positions are integrated, not exact; keep far from equality */
-    double eps = 1e-9 * m->sigma;
+    double eps = slack(m);
     double h = x[2] - zf, uz = v[2] - vzf; /* height and vertical speed relative to the floor */
     double down = gs_hi(0, -v[2]) + aw, up = gs_hi(0, v[2]) + aw;
     double t = floor_gap_time(h - m->radius - eps, down, g, -uz, G);
@@ -129,13 +132,13 @@ static double free_pair_time(double gap, const double d[3], double r, const doub
 double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
 {
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
-    double t = gs_wall_free_time(s, i, zf, vzf), slack = 1e-9 * s->m.sigma;
+    double t = gs_wall_free_time(s, i, zf, vzf);
     for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1] && t > 0; q++) {
         uint32_t j = s->nbr[q];
         double xj[3], vj[3], d[3];
         gs_current(s, j, xj, vj);
         double r = pair_sep(s, q, x, xj, d);
-        t = gs_lo(t, free_pair_time(r - s->m.sigma - slack, d, r, v, vj));
+        t = gs_lo(t, free_pair_time(r - s->m.sigma - slack(&s->m), d, r, v, vj));
     }
     return t;
 }
@@ -178,7 +181,7 @@ double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int
         if (s->sphere_touched[j]) return *relies = 0, 0.0;
         double xj[3], vj[3], d[3];
         gs_current(s, j, xj, vj);
-        double r = pair_sep(s, q, x, xj, d), gap = r - s->m.sigma - 1e-9 * s->m.sigma;
+        double r = pair_sep(s, q, x, xj, d), gap = r - s->m.sigma - slack(&s->m);
         if (gap <= 0) return *relies = 0, 0.0;
         double t_e = energy_free_time(s, gap, speed_i, j, vj, vzf);
         te = gs_lo(te, t_e);

@@ -212,31 +212,9 @@ static void certify(gs_sim *s, double zf, double vzf)
 static void correct_awake(gs_sim *s)
 {
     const gs_model *m = &s->m;
-    double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
-    double *f = s->force, *v = s->s.vel, *a = s->s.acc;
-    double *w = s->s.omega, *al = s->s.alpha, *tq = s->torque;
-    for (uint32_t q = 0; q < s->nact; q++) {
-        size_t k0 = 3 * (size_t)s->act[q];
-        for (size_t k = k0; k < k0 + 2; k++) {
-            double an = f[k] * im;
-            v[k] += (a[k] + an) * hdt;
-            a[k] = an;
-        }
-        double an = f[k0 + 2] * im - g;
-        v[k0 + 2] += (a[k0 + 2] + an) * hdt;
-        a[k0 + 2] = an;
-        if (m->any_friction)
-            for (size_t k = k0; k < k0 + 3; k++) {
-                double aln = tq[k] * iI;
-                w[k] += (al[k] + aln) * hdt;
-                al[k] = aln;
-            }
-    }
-    for (uint32_t q = 0; q < s->ntouched; q++) {
-        size_t k0 = 3 * (size_t)s->tlist[q];
-        f[k0] = f[k0 + 1] = f[k0 + 2] = 0;
-        tq[k0] = tq[k0 + 1] = tq[k0 + 2] = 0;
-    }
+    double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia;
+    for (uint32_t q = 0; q < s->nact; q++) gs_correct_one(s, 3 * (size_t)s->act[q], hdt, im, iI, m->gravity, 1);
+    gs_clear_touched_forces(s);
 }
 
 int gs_jump_step(gs_sim *s)

@@ -281,14 +281,20 @@ static int build_scat_all(gs_sim *s)
     }
 }
 
+/* Squared horizontal distance of grain i from where ref (2 n) holds it. */
+static double moved2(const gs_sim *s, const double *ref, uint32_t i)
+{
+    double dx = s->s.pos[3 * i] - ref[2 * i], dy = s->s.pos[3 * i + 1] - ref[2 * i + 1];
+    return dx * dx + dy * dy;
+}
+
 int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n)
 {
     if (!s->s.nsub) return 0;
     double lim = 0.25 * s->skin_scat * s->skin_scat;
     for (uint32_t q = 0; q < n; q++) {
         uint32_t i = list[q];
-        double dx = s->s.pos[3 * i] - s->sref[2 * i], dy = s->s.pos[3 * i + 1] - s->sref[2 * i + 1];
-        if (dx * dx + dy * dy <= lim) continue;
+        if (moved2(s, s->sref, i) <= lim) continue;
         s->sref[2 * i] = s->s.pos[3 * i];
         s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
         if (build_scat_one(s, i) && build_scat_all(s)) return -1;
@@ -363,21 +369,16 @@ int gs_sim_build_lists(gs_sim *s)
 static int lists_stale(const gs_sim *s)
 {
     double lim = 0.25 * s->skin * s->skin;
-    for (uint32_t i = 0; i < s->s.n; i++) {
-        double dx = s->s.pos[3 * i] - s->ref[2 * i], dy = s->s.pos[3 * i + 1] - s->ref[2 * i + 1];
-        if (dx * dx + dy * dy > lim) return 1;
-    }
+    for (uint32_t i = 0; i < s->s.n; i++)
+        if (moved2(s, s->ref, i) > lim) return 1;
     return 0;
 }
 
 int gs_lists_stale_among(const gs_sim *s, const uint32_t *list, uint32_t n)
 {
     double lim = 0.25 * s->skin * s->skin;
-    for (uint32_t q = 0; q < n; q++) {
-        uint32_t i = list[q];
-        double dx = s->s.pos[3 * i] - s->ref[2 * i], dy = s->s.pos[3 * i + 1] - s->ref[2 * i + 1];
-        if (dx * dx + dy * dy > lim) return 1;
-    }
+    for (uint32_t q = 0; q < n; q++)
+        if (moved2(s, s->ref, list[q]) > lim) return 1;
     return 0;
 }
 
@@ -387,11 +388,10 @@ static int note(gs_sim *s, int type, double xi, uint32_t i, uint32_t j)
     s->c.contacts[type]++;
     if (xi > s->c.max_overlap[type]) s->c.max_overlap[type] = xi;
     if (!s->touched[i]) s->touched[i] = 1, s->eel[i] = 0, s->tlist[s->ntouched++] = i;
-    if (type == GS_SPHERE) {
-        if (!s->touched[j]) s->touched[j] = 1, s->eel[j] = 0, s->tlist[s->ntouched++] = j;
-        s->sphere_touched[i] = s->sphere_touched[j] = 1;
-    } else {
-        s->eel[i] += 0.5 * s->m.kappa[type] * xi * xi; /* for the jump integrator's energy bound */
+    if (type == GS_SPHERE && !s->touched[j]) s->touched[j] = 1, s->eel[j] = 0, s->tlist[s->ntouched++] = j;
+    if (s->jump) { /* what the jump integrator's energy bound needs (gs_freeflight.c) */
+        if (type == GS_SPHERE) s->sphere_touched[i] = s->sphere_touched[j] = 1;
+        else s->eel[i] += 0.5 * s->m.kappa[type] * xi * xi;
     }
     if (xi > s->max_overlap_frac * s->m.sigma && !s->fail.code) {
         s->fail = (gs_failure){GS_EOVERLAP, s->s.step, i, j, type, xi};
@@ -581,36 +581,29 @@ static void correct(gs_sim *s)
     const gs_model *m = &s->m;
     uint32_t n = s->s.n;
     double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
-    double *restrict f = s->force, *restrict v = s->s.vel, *restrict a = s->s.acc;
-    for (uint32_t i = 0; i < n; i++) {
-        size_t k = 3 * (size_t)i + 2;
-        double an = f[k] * im - g;
-        v[k] += (a[k] + an) * hdt;
-        a[k] = an;
-    }
-    int all = s->all_busy;
-    uint32_t nb = all ? n : s->nbusy;
-    double *restrict w = s->s.omega, *restrict al = s->s.alpha, *restrict tq = s->torque;
-    for (uint32_t q = 0; q < nb; q++) {
-        size_t k0 = 3 * (size_t)(all ? q : s->busy[q]);
-        for (size_t k = k0; k < k0 + 2; k++) {
-            double an = f[k] * im;
+    { /* restrict only within this loop: gs_correct_one reaches the same arrays */
+        double *restrict f = s->force, *restrict v = s->s.vel, *restrict a = s->s.acc;
+        for (uint32_t i = 0; i < n; i++) {
+            size_t k = 3 * (size_t)i + 2;
+            double an = f[k] * im - g;
             v[k] += (a[k] + an) * hdt;
             a[k] = an;
         }
-        if (m->any_friction)
-            for (size_t k = k0; k < k0 + 3; k++) {
-                double aln = tq[k] * iI;
-                w[k] += (al[k] + aln) * hdt;
-                al[k] = aln;
-            }
     }
+    int all = s->all_busy;
+    uint32_t nb = all ? n : s->nbusy;
+    for (uint32_t q = 0; q < nb; q++) gs_correct_one(s, 3 * (size_t)(all ? q : s->busy[q]), hdt, im, iI, g, 0);
+    gs_clear_touched_forces(s);
+    s->all_busy = 0;
+}
+
+void gs_clear_touched_forces(gs_sim *s)
+{
     for (uint32_t q = 0; q < s->ntouched; q++) {
         size_t k0 = 3 * (size_t)s->tlist[q];
-        f[k0] = f[k0 + 1] = f[k0 + 2] = 0;
-        tq[k0] = tq[k0 + 1] = tq[k0 + 2] = 0;
+        s->force[k0] = s->force[k0 + 1] = s->force[k0 + 2] = 0;
+        s->torque[k0] = s->torque[k0 + 1] = s->torque[k0 + 2] = 0;
     }
-    s->all_busy = 0;
 }
 
 /* Only a contact can make a force non-finite: check the touched grains. */

@@ -29,6 +29,34 @@ static inline void gs_predict_one(gs_sim *s, uint32_t i)
         for (size_t k = k0; k < k0 + 3; k++) ws[k] = w[k] + al[k] * dt;
     }
 }
+/* Correct grain k0/3 (MODEL.md "Integration"): v += (a + a_new) dt/2 and
+ * a = a_new for x and y, for z too when with_z (a_new_z = F_z/m - g), and
+ * for the spin when there is friction.  The plain step corrects z of every
+ * grain in a loop of its own; the arithmetic is the same. */
+static inline void gs_correct_one(gs_sim *s, size_t k0, double hdt, double im, double iI, double g, int with_z)
+{
+    double *f = s->force, *v = s->s.vel, *a = s->s.acc;
+    for (size_t k = k0; k < k0 + 2; k++) {
+        double an = f[k] * im;
+        v[k] += (a[k] + an) * hdt;
+        a[k] = an;
+    }
+    if (with_z) {
+        double an = f[k0 + 2] * im - g;
+        v[k0 + 2] += (a[k0 + 2] + an) * hdt;
+        a[k0 + 2] = an;
+    }
+    if (s->m.any_friction) {
+        double *w = s->s.omega, *al = s->s.alpha, *tq = s->torque;
+        for (size_t k = k0; k < k0 + 3; k++) {
+            double aln = tq[k] * iI;
+            w[k] += (al[k] + aln) * hdt;
+            al[k] = aln;
+        }
+    }
+}
+/* Zero the forces and torques of the touched grains, for the next step. */
+void gs_clear_touched_forces(gs_sim *s);
 /* Some grain of list[0..n) has moved more than skin/2 since the build. */
 int gs_lists_stale_among(const gs_sim *s, const uint32_t *list, uint32_t n);
 /* Rebuild the scatterer list of each grain of list[0..n) that has moved

@@ -480,22 +480,68 @@ static void load_init(run *r, const char *path)
 
 /* ---- checkpoints ------------------------------------------------------- */
 
+/* Checkpoint items are little-endian, 8 bytes per number. */
+static void put_le_u64s(unsigned char *p, const uint64_t *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        for (int b = 0; b < 8; b++) p[8 * i + b] = (unsigned char)(v[i] >> (8 * b));
+}
+
+static void get_le_u64s(uint64_t *v, const unsigned char *p, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        uint64_t u = 0;
+        for (int b = 7; b >= 0; b--) u = (u << 8) | p[8 * i + b];
+        v[i] = u;
+    }
+}
+
 static void put_le_doubles(unsigned char *p, const double *v, size_t n)
 {
     for (size_t i = 0; i < n; i++) {
         uint64_t u;
         memcpy(&u, &v[i], 8);
-        for (int b = 0; b < 8; b++) p[8 * i + b] = (unsigned char)(u >> (8 * b));
+        put_le_u64s(p + 8 * i, &u, 1);
     }
 }
 
 static void get_le_doubles(double *v, const unsigned char *p, size_t n)
 {
     for (size_t i = 0; i < n; i++) {
-        uint64_t u = 0;
-        for (int b = 7; b >= 0; b--) u = (u << 8) | p[8 * i + b];
+        uint64_t u;
+        get_le_u64s(&u, p + 8 * i, 1);
         memcpy(&v[i], &u, 8);
     }
+}
+
+/* The jump integrator's "flight" item: who sleeps since when until when,
+ * where the lists were built, and which certificates rely on free
+ * neighbours (the state item holds the sleepers' anchors).  n u64 anchors,
+ * n u64 wake steps, 2 n doubles ref, 2 n doubles sref, n relies bytes. */
+#define FLIGHT_BYTES(n) ((size_t)(n) * 49)
+
+static void pack_flight(unsigned char *p, const gs_sim *sim)
+{
+    size_t n = sim->s.n;
+    put_le_u64s(p, sim->anchor, n);
+    put_le_u64s(p + 8 * n, sim->wake, n);
+    put_le_doubles(p + 16 * n, sim->ref, 2 * n);
+    put_le_doubles(p + 32 * n, sim->sref, 2 * n);
+    memcpy(p + 48 * n, sim->relies, n);
+}
+
+/* 0, or -1 when the wake steps do not fit the checkpoint's step. */
+static int unpack_flight(gs_sim *sim, const unsigned char *p)
+{
+    size_t n = sim->s.n;
+    get_le_u64s(sim->anchor, p, n);
+    get_le_u64s(sim->wake, p + 8 * n, n);
+    get_le_doubles(sim->ref, p + 16 * n, 2 * n);
+    get_le_doubles(sim->sref, p + 32 * n, 2 * n);
+    memcpy(sim->relies, p + 48 * n, n);
+    for (size_t i = 0; i < n; i++)
+        if (sim->wake[i] && (sim->wake[i] <= sim->s.step || sim->anchor[i] > sim->s.step)) return -1;
+    return 0;
 }
 
 /* The "meta" item: the integers a resumed run needs, little-endian u64. */
@@ -535,29 +581,18 @@ static int write_checkpoint(run *r)
         memcpy(&meta[M_O0 + k], &r->sim.c.max_overlap[k], 8);
     }
     unsigned char metab[M_COUNT * 8];
-    for (int i = 0; i < M_COUNT; i++)
-        for (int b = 0; b < 8; b++) metab[8 * i + b] = (unsigned char)(meta[i] >> (8 * b));
+    put_le_u64s(metab, meta, M_COUNT);
     const char *outname = r->out_fd == 1 ? "-" : r->output;
     /* the cadence, so that a resumed run goes on checkpointing as often */
     unsigned char everyb[8];
     put_le_doubles(everyb, &r->ckpt_every, 1);
-    /* the jump integrator: who sleeps since when until when, where the
-     * lists were built, and which certificates rely on free neighbours (the
-     * state holds sleepers' anchors) */
     unsigned char *flight = NULL;
     size_t flight_len = 0;
     if (r->sim.jump) {
-        flight_len = (size_t)s->n * 49;
+        flight_len = FLIGHT_BYTES(s->n);
         flight = malloc(flight_len);
         if (!flight) gt_die("out of memory");
-        for (uint32_t i = 0; i < s->n; i++)
-            for (int b = 0; b < 8; b++) {
-                flight[16 * (size_t)i + b] = (unsigned char)(r->sim.anchor[i] >> (8 * b));
-                flight[16 * (size_t)i + 8 + b] = (unsigned char)(r->sim.wake[i] >> (8 * b));
-            }
-        put_le_doubles(flight + 16 * (size_t)s->n, r->sim.ref, 2 * (size_t)s->n);
-        put_le_doubles(flight + 32 * (size_t)s->n, r->sim.sref, 2 * (size_t)s->n);
-        memcpy(flight + 48 * (size_t)s->n, r->sim.relies, s->n);
+        pack_flight(flight, &r->sim);
     }
     gf_item items[5] = {{"state", state, 5 * m * 8},
                         {"meta", metab, sizeof metab},
@@ -648,9 +683,7 @@ static void read_checkpoint(const char *path, checkpoint *ck)
                 memcpy(ck->state, it[i].data, it[i].size);
                 ck->state_len = it[i].size;
             } else if (!strcmp(it[i].name, "meta") && it[i].size == sizeof ck->meta) {
-                const unsigned char *p = it[i].data;
-                for (int k = 0; k < M_COUNT; k++)
-                    for (int b = 7; b >= 0; b--) ck->meta[k] = (ck->meta[k] << 8) | p[8 * k + b];
+                get_le_u64s(ck->meta, it[i].data, M_COUNT);
             } else if (!strcmp(it[i].name, "flight")) {
                 ck->flight = malloc(it[i].size + 1);
                 if (!ck->flight) gt_die("out of memory");
@@ -930,20 +963,10 @@ int main(int argc, char **argv)
             memcpy(&r.sim.c.max_overlap[k], &ck.meta[M_O0 + k], 8);
         }
         if (r.sim.jump) {
-            if (ck.flight_len != (size_t)s->n * 49)
+            if (ck.flight_len != FLIGHT_BYTES(s->n))
                 gt_die("%s: checkpoint has no free-flight state for %u grains", gt_str(&o, "resume"), s->n);
-            for (uint32_t i = 0; i < s->n; i++) {
-                r.sim.anchor[i] = r.sim.wake[i] = 0;
-                for (int b = 7; b >= 0; b--) {
-                    r.sim.anchor[i] = (r.sim.anchor[i] << 8) | ck.flight[16 * (size_t)i + b];
-                    r.sim.wake[i] = (r.sim.wake[i] << 8) | ck.flight[16 * (size_t)i + 8 + b];
-                }
-                if (r.sim.wake[i] && (r.sim.wake[i] <= s->step || r.sim.anchor[i] > s->step))
-                    gt_die("%s: checkpoint's free-flight state is inconsistent", gt_str(&o, "resume"));
-            }
-            get_le_doubles(r.sim.ref, ck.flight + 16 * (size_t)s->n, 2 * (size_t)s->n);
-            get_le_doubles(r.sim.sref, ck.flight + 32 * (size_t)s->n, 2 * (size_t)s->n);
-            memcpy(r.sim.relies, ck.flight + 48 * (size_t)s->n, s->n);
+            if (unpack_flight(&r.sim, ck.flight))
+                gt_die("%s: checkpoint's free-flight state is inconsistent", gt_str(&o, "resume"));
             if (gs_sim_restore_lists(&r.sim)) gt_die("out of memory");
             gs_jump_restore(&r.sim);
         } else if (gs_sim_build_lists(&r.sim)) {
