@@ -1,11 +1,9 @@
 #!/usr/bin/env bash
 # Every program has a man page, and each page documents every option its
 # --help lists (mk/checkman.sh), and renders without groff warnings.
+. "$(dirname "$0")/tap.bash"
 TOP=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${GRANULAR_BIN:-$TOP/build/bin}
-n=0
-failed=0
-ok() { n=$((n + 1)); if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=1; fi; }
 for src in "$TOP"/tools/*.c; do
     t=$(basename "$src" .c)
     page="$TOP/man/man1/$t.1"
@@ -22,5 +20,4 @@ for page in "$TOP"/man/man3/*.3 "$TOP"/man/man5/*.5; do
     [ -z "$warn" ]
     ok $? "$(basename "$page") renders without warnings"
 done
-echo "1..$n"
-exit $failed
+finish

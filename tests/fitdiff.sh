@@ -16,23 +16,15 @@
 # Numbers are compared with a relative tolerance of 1e-12 (rounding of sums
 # over at most 100 rows; awk computes in doubles too).  TAP for prove.
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/tap.bash"
+tap_bin
 F=$BIN/fitdiff
 if [ ! -x "$F" ]; then
     echo "Bail out! no $F: build it with make, or set GRANULAR_BIN"
     exit 1
 fi
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/fitdiff.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_tmp fitdiff
 
-n=0
-failed=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=1; fi
-}
 # value KEY FILE: the number of a "# KEY: value" line
 value() { sed -n "s/^# $1: \([^ ]*\).*/\1/p" "$2" | head -1; }
 # close A B [TOL]: |A - B| <= TOL max(|B|, tiny)
@@ -188,5 +180,4 @@ ok $? "--per-grain with several tables: usage error (2)"
 "$F" -o out.txt exact.txt 2>/dev/null && [ "$(value D out.txt)" = "$D" ] && [ -z "$(ls | grep tmp)" ]
 ok $? "-o FILE writes the table, no temporary left"
 
-echo "1..$n"
-exit $failed
+finish

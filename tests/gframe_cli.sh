@@ -12,8 +12,8 @@
 # them out (16-byte stream header; 24-byte record headers holding the type
 # and a little-endian u64 payload length at byte 8).
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/tap.bash"
+tap_bin
 TOP=$(cd "$(dirname "$0")/.." && pwd)
 G=$BIN/gframe
 if [ ! -x "$G" ]; then
@@ -21,22 +21,8 @@ if [ ! -x "$G" ]; then
     exit 1
 fi
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/gframe_cli.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_tmp gframe_cli
 
-n=0
-failed=0
-# ok STATUS DESCRIPTION: one assertion, passed when STATUS is 0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        failed=1
-    fi
-}
 # check DESCRIPTION COMMAND...: passed when COMMAND succeeds
 check() {
     local desc=$1
@@ -44,12 +30,6 @@ check() {
     "$@"
     ok $? "$desc"
 }
-skip() {
-    n=$((n + 1))
-    echo "ok $n # skip $1"
-}
-# diag FILE: show a file as TAP comments (after a failure)
-diag() { sed 's/^/# /' "$1" 2>/dev/null; }
 # numbers FILE: the number lines of a dump (header lines dropped)
 numbers() { grep -v '^#' "$1"; }
 
@@ -327,5 +307,4 @@ s=$?
 ok $s "checkman: the man page documents every option of every gframe command"
 [ $s -ne 0 ] && diag checkman.out
 
-echo "1..$n"
-exit $failed
+finish

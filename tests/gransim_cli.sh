@@ -15,40 +15,15 @@
 # the hint line "Try 'gransim --help' for more information.".  A refused run
 # leaves an existing output file as it was.
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/tap.bash"
+tap_bin
 S=$BIN/gransim
 G=$BIN/gframe
 M=$BIN/mksubstrate
-for p in "$S" "$G" "$M"; do
-    if [ ! -x "$p" ]; then
-        echo "Bail out! no $p: build it with make, or set GRANULAR_BIN"
-        exit 1
-    fi
-done
+tap_need "$S" "$G" "$M"
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/gransim_cli.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_tmp gransim_cli
 
-n=0
-failed=0
-# ok STATUS DESCRIPTION: one assertion, passed when STATUS is 0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        failed=1
-    fi
-}
-skip() {
-    n=$((n + 1))
-    echo "ok $n # skip $1"
-}
-# diag FILE: show a file as TAP comments (after a failure)
-diag() { sed 's/^/# /' "$1" 2>/dev/null; }
 # scene FILE KEY: a scene value as gframe info prints it ("  key = value")
 scene() { "$G" info "$1" 2>/dev/null | awk -v k="$2" '$1 == k && $2 == "=" { print $3; exit }'; }
 # near A B TOL: |A - B| <= TOL |B| (TOL absolute when B is 0)
@@ -288,5 +263,4 @@ expect L 4
 ok $? "the scene holds the resolved parameters (n, phi, amplitude, dt, en-scatterer, mu-*, gap)${bad:+:$bad}"
 [ $s -ne 0 ] && diag scene.err
 
-echo "1..$n"
-exit $failed
+finish

@@ -18,8 +18,8 @@
 # GRANSIM_JUMP_SEEDS=N and GRANSIM_JUMP_TIME=T make the long form (make
 # check-long runs 16 seeds of 8 s).
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/tap.bash"
+tap_bin
 S=$BIN/gransim
 for p in gransim mksubstrate msd fitdiff vdf rdf; do
     if [ ! -x "$BIN/$p" ]; then
@@ -30,17 +30,8 @@ done
 SEEDS=${GRANSIM_JUMP_SEEDS:-6}
 TIME=${GRANSIM_JUMP_TIME:-2}
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/gransim_jump.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_tmp gransim_jump
 
-n=0
-failed=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=1; fi
-}
-diag() { sed 's/^/# /' "$1" 2>/dev/null; }
 
 "$BIN/mksubstrate" --L 8 --n 1025 --seed 7 -o sub.gfr 2>mksub.err || { diag mksub.err; echo "Bail out! mksubstrate failed"; exit 1; }
 
@@ -85,5 +76,4 @@ for col in 1 2 3 4; do
     awk -v z="$z" 'BEGIN { exit !(z > -4 && z < 4) }'
     ok $? "${names[$((col - 1))]}: jump $mj, plain $ms, difference $(awk -v z="$z" 'BEGIN { printf "%+.2f", z }') standard errors (se $se, $SEEDS seeds of $TIME s)"
 done
-echo "1..$n"
-exit $failed
+finish

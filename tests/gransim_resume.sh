@@ -37,36 +37,15 @@
 # uninterrupted run takes at least 0.4 s of wall time, so the kill times
 # spread over the run whatever the machine's speed.
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/tap.bash"
+tap_bin
 S=$BIN/gransim
 G=$BIN/gframe
 M=$BIN/mksubstrate
-for p in "$S" "$G" "$M"; do
-    if [ ! -x "$p" ]; then
-        echo "Bail out! no $p: build it with make, or set GRANULAR_BIN"
-        exit 1
-    fi
-done
+tap_need "$S" "$G" "$M"
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/gransim_resume.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_tmp gransim_resume
 
-n=0
-failed=0
-# ok STATUS DESCRIPTION: one assertion, passed when STATUS is 0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        failed=1
-    fi
-}
-# diag FILE: show a file as TAP comments (after a failure)
-diag() { sed 's/^/# /' "$1" 2>/dev/null; }
 # frames FILE...: the frames as text, header ('#') lines dropped (the
 # history line differs between runs)
 frames() { "$G" dump "$@" 2>/dev/null | grep -v '^#'; }
@@ -464,5 +443,4 @@ ok $s "--resume with the original options repeated (--L 4.0 --tn 7.1e-5 --mu 0.2
 [ $s -ne 0 ] && diag opt.err
 cd .. || exit 1
 
-echo "1..$n"
-exit $failed
+finish

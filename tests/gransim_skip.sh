@@ -2,11 +2,10 @@
 # Free-flight skipping leaves out only contact searches that cannot find
 # anything: frames with --integrator skip equal those of --integrator plain
 # bit for bit, on a scene with scatterers, grain collisions and both plates.
+. "$(dirname "$0")/tap.bash"
 BIN=${GRANULAR_BIN:-build/bin}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-n=0 failed=0
-ok() { n=$((n + 1)); if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=1; fi; }
 "$BIN/mksubstrate" --L 4 --n 256 --seed 5 --quiet -o "$tmp/sub.gfr"
 for g in 3.5 7.2; do
     for i in plain skip; do
@@ -23,5 +22,4 @@ for g in 3.5 7.2; do
     awk -v s="$searched" 'BEGIN { exit !(s < 50) }'
     ok $? "Gamma $g: skipping leaves out most searches (searched $searched % of grain-steps)"
 done
-echo "1..$n"
-exit $failed
+finish

@@ -7,6 +7,7 @@
 # are checked in mksubstrate.c.  TAP on stdout; POSIX sh plus GNU date %N
 # (seconds only where it is missing).
 
+. "$(dirname "$0")/tap.bash"
 bin=${GRANULAR_BIN:-build/bin}
 tool=$bin/mksubstrate
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -18,17 +19,6 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/mksubstrate-sh.XXXXXX") || exit 1
 trap 'rm -rf "$tmp"' EXIT
 trap 'exit 1' HUP INT TERM
 
-n=0
-failed=0
-ok() { # STATUS DESCRIPTION: STATUS 0 passes
-    n=$((n + 1))
-    if [ "$1" = 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        failed=$((failed + 1))
-    fi
-}
 
 now_ms() {
     t=$(date +%s%N 2>/dev/null)

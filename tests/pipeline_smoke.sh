@@ -3,12 +3,11 @@
 # and the report are built; a second make does nothing; changing an analysis
 # option reruns the analysis and never gransim; the job list run by GNU
 # parallel on this machine leaves make nothing to simulate.
+. "$(dirname "$0")/tap.bash"
 TOP=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${GRANULAR_BIN:-$TOP/build/bin}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-n=0 failed=0
-ok() { n=$((n + 1)); if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=1; fi; }
 M="make -s -C $TOP/pipelines PRESET=smoke BIN=$BIN OUT=$tmp/out REPORT=$tmp/REPORT.md"
 if ! command -v gnuplot >/dev/null; then echo "1..0 # skip gnuplot is not installed"; exit 0; fi
 $M -j2 all > "$tmp/log" 2>&1
@@ -51,5 +50,4 @@ else
     echo "ok $((n += 1)) # skip GNU parallel is not installed"
     echo "ok $((n += 1)) # skip GNU parallel is not installed"
 fi
-echo "1..$n"
-exit $failed
+finish

@@ -9,8 +9,8 @@
 #
 # The streams are small and written by awk through gframe pack.
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/tap.bash"
+tap_bin
 R=$BIN/rdf
 G=$BIN/gframe
 if [ ! -x "$R" ] || [ ! -x "$G" ]; then
@@ -18,22 +18,8 @@ if [ ! -x "$R" ] || [ ! -x "$G" ]; then
     exit 1
 fi
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rdf_cli.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_tmp rdf_cli
 
-n=0
-failed=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        failed=1
-    fi
-}
-diag() { sed 's/^/# /' "$1" 2>/dev/null; }
 rows() { grep -v '^#' "$1"; }
 key() { awk -v k="# $1:" 'index($0, k) == 1 { print substr($0, length(k) + 2); exit }' "$2"; }
 
@@ -216,5 +202,4 @@ ok $? "--help prints the usage and the options"
 "$R" --version >version.out 2>&1 && grep -q '^rdf (granular) ' version.out
 ok $? "--version"
 
-echo "1..$n"
-exit $failed
+finish

@@ -5,12 +5,11 @@
 # frames of an uninterrupted run, bit for bit.  Then a full disk (a small
 # tmpfs, when this machine lets us mount one) and an output pipe closed early.
 # TAP; KILLS (default 50) sets the number of kills.
+. "$(dirname "$0")/../tap.bash"
 BIN=${GRANULAR_BIN:-build/bin}
 KILLS=${KILLS:-50}
 tmp=$(mktemp -d)
 trap 'umount "$tmp/full" 2>/dev/null; rm -rf "$tmp"' EXIT
-n=0 failed=0
-ok() { n=$((n + 1)); if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=1; fi; }
 frames() { "$BIN/gframe" dump "$1" 2>/dev/null | grep -v '^#'; }
 "$BIN/mksubstrate" --L 4 --n 256 --seed 2 --quiet -o "$tmp/sub.gfr"
 ARGS="--substrate $tmp/sub.gfr --L 4 --n 16 --transient 0.02 --time 0.4 --every 0.002 --encoding f64 --seed 3 --checkpoint-every 0.0004 -q"
@@ -78,5 +77,4 @@ ok $? "a reader that stops early ends gransim quietly (status $s)"
 ok $? "... leaving a whole checkpoint, which continues into a file"
 "$BIN/gransim" --resume "$tmp/pipe.ckpt" --checkpoint "$tmp/pipe.ckpt" -o "$tmp/pipe2.gfr" -q
 ok $? "... and that continuation runs to the end"
-echo "1..$n"
-exit $failed
+finish

@@ -24,8 +24,8 @@
 # and fft=True is compared too when tidynamics is importable.  TAP for
 # prove; skips when MDAnalysis is missing.
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/../tap.bash"
+tap_bin
 PY=
 for p in /usr/bin/python3 python3; do
     if "$p" -c 'import MDAnalysis.analysis.msd' 2>/dev/null; then PY=$p; break; fi
@@ -38,16 +38,8 @@ if [ ! -x "$BIN/msd" ] || [ ! -x "$BIN/gframe" ] || [ ! -x "$BIN/gransim" ]; the
     echo "Bail out! no msd, gframe or gransim in $BIN"
     exit 1
 fi
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/msd_mda.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_tmp msd_mda
 
-n=0
-failed=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=1; fi
-}
 
 cat >mda.py <<'PY'
 import contextlib, io, sys, warnings
@@ -119,5 +111,4 @@ ok $? "a short gransim run (20 grains, 301 frames)"
 ok $? "msd over every lag, and the same run as extended XYZ"
 compare run
 
-echo "1..$n"
-exit $failed
+finish

@@ -28,8 +28,8 @@
 # Two searches are compared: rmax = L/2 (MDAnalysis brute force, rdf all
 # pairs) and rmax = 5 sigma (MDAnalysis' grid search, rdf's cell list).
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/../tap.bash"
+tap_bin
 for t in rdf gframe gransim mksubstrate; do
     if [ ! -x "$BIN/$t" ]; then
         echo "Bail out! no $BIN/$t: build it with make, or set GRANULAR_BIN"
@@ -45,21 +45,8 @@ if [ -z "$py" ]; then
     exit 0
 fi
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/rdf_mdanalysis.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_tmp rdf_mdanalysis
 
-n=0
-failed=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        failed=1
-    fi
-}
 key() { awk -v k="# $1:" 'index($0, k) == 1 { print substr($0, length(k) + 2); exit }' "$2"; }
 
 # The paper's scene (L 16, phi 0.15: 253 grains, Gamma 3.5, e_n 0.36) over
@@ -130,5 +117,4 @@ EOF
 compare grid.gfr "rmax L/2" --bin 0.02
 compare grid.gfr "rmax 5 sigma" --bin 0.05 --rmax 5
 
-echo "1..$n"
-exit $failed
+finish

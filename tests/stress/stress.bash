@@ -1,52 +1,20 @@
 # stress.bash -- sourced by every script of tests/stress: the programs, a
-# scratch directory, the TAP helpers of tests/*.sh, and the checks every case
+# scratch directory, the TAP helpers (tests/tap.bash), and the checks every case
 # shares (a stream that verifies, holds only finite numbers and keeps every
 # grain between the plates; largest overlaps against a bound worked out from
 # the speeds).  The physics used for expectations is in model.awk, written
 # from MODEL.md and gransim(1), never from the simulator's output.
 
-BIN=${GRANULAR_BIN:-build/bin}
-case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
+. "$(dirname "$0")/../tap.bash"
+tap_bin
 HERE=$(cd "$(dirname "$0")" && pwd)
 S=$BIN/gransim
 G=$BIN/gframe
 M=$BIN/mksubstrate
-for p in "$S" "$G" "$M"; do
-    if [ ! -x "$p" ]; then
-        echo "Bail out! no $p: build it with make, or set GRANULAR_BIN"
-        exit 1
-    fi
-done
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/stress.XXXXXX") || exit 1
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp" || exit 1
+tap_need "$S" "$G" "$M"
+tap_tmp stress
 AWKLIB=$(cat "$HERE/model.awk")
 
-n=0
-failed=0
-# ok STATUS DESCRIPTION: one assertion, passed when STATUS is 0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        failed=1
-    fi
-}
-# todo STATUS DESCRIPTION REASON: an assertion about a known defect; prove
-# reports it, and counts it as passed either way
-todo() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2 # TODO $3"; else echo "not ok $n - $2 # TODO $3"; fi
-}
-# diag FILE: show a file as TAP comments (after a failure)
-diag() { sed 's/^/# /' "$1" 2>/dev/null; }
-note() { echo "# $*"; }
-finish() {
-    echo "1..$n"
-    exit $failed
-}
 
 # awkm [-v NAME=VALUE...] PROGRAM [FILE...]: awk with the model's functions
 # (model.awk) before PROGRAM
