@@ -80,7 +80,7 @@ $(BIN)/%: $(O)/tools/%.o $(TOOL_LIBS)
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LIBS)
 
-$(O)/tests/%.t: tests/%.c tests/tap.h $(wildcard lib/*.h) $(wildcard tests/fuzz/*) $(TOOL_LIBS) | $(O)/deps.ok
+$(O)/tests/%.t: tests/%.c $(wildcard tests/*.h) $(wildcard lib/*.h) $(wildcard tests/fuzz/*) $(TOOL_LIBS) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests $(LDFLAGS) -o $@ $< $(TOOL_LIBS) $(LIBS)
 

@@ -39,6 +39,7 @@
 
 #include "gs_model.h"
 #include "gs_sim.h"
+#include "sim_fixture.h"
 #include "tap.h"
 
 #define TN 7.1e-5
@@ -147,28 +148,10 @@ static void model_defaults(gs_model *m)
 }
 
 /* Allocate state for n grains (zeroed); model must be filled. */
-static void sim_alloc(gs_sim *s, uint32_t n)
-{
-    gs_model_derive(&s->m);
-    s->s.n = n;
-    s->s.pos = calloc(3 * n, sizeof(double));
-    s->s.vel = calloc(3 * n, sizeof(double));
-    s->s.omega = calloc(3 * n, sizeof(double));
-    s->s.acc = calloc(3 * n, sizeof(double));
-    s->s.alpha = calloc(3 * n, sizeof(double));
-    s->max_overlap_frac = 0.05;
-}
-
 static int sim_start(gs_sim *s)
 {
     if (gs_sim_init(s)) return -1;
     return gs_sim_prime(s);
-}
-
-static void sim_release(gs_sim *s)
-{
-    gs_sim_free(s);
-    free(s->s.pos), free(s->s.vel), free(s->s.omega), free(s->s.acc), free(s->s.alpha), free(s->s.sub);
 }
 
 typedef struct {

@@ -51,6 +51,7 @@
 #include "gs_model.h"
 #include "gs_sim.h"
 #include "gt_rng.h"
+#include "sim_fixture.h"
 #include "tap.h"
 
 #define TN 7.1e-5
@@ -74,26 +75,6 @@ static void model_defaults(gs_model *m)
     m->sigma_hs = SIGMA_HS;
     m->friction = GS_FRICTION_CAPPED;
 }
-
-static void sim_alloc(gs_sim *s, uint32_t n)
-{
-    gs_model_derive(&s->m);
-    s->s.n = n;
-    s->s.pos = calloc(3 * n, sizeof(double));
-    s->s.vel = calloc(3 * n, sizeof(double));
-    s->s.omega = calloc(3 * n, sizeof(double));
-    s->s.acc = calloc(3 * n, sizeof(double));
-    s->s.alpha = calloc(3 * n, sizeof(double));
-    s->max_overlap_frac = 0.05;
-}
-
-static void sim_release(gs_sim *s)
-{
-    gs_sim_free(s);
-    free(s->s.pos), free(s->s.vel), free(s->s.omega), free(s->s.acc), free(s->s.alpha), free(s->s.sub);
-}
-
-static double min_image(double d, double L) { return d - L * nearbyint(d / L); }
 
 /* n grains at random, not overlapping (centre distance > sigma + margin),
  * heights in [zlo, zhi]; Gaussian velocities of deviation vs (vertical
@@ -308,21 +289,7 @@ static shake_result shake(double sx, double sy, int perturb, long nsteps)
     gt_rng r;
     gt_rng_seed(&r, 99);
     /* scatterers: random sequential addition, centres at least sigma_hs apart */
-    s.s.nsub = nsub;
-    s.s.sub = malloc(2 * nsub * sizeof(double));
-    for (uint32_t k = 0; k < nsub; k++)
-        for (;;) {
-            double p[2] = {L * gt_rng_uniform(&r), L * gt_rng_uniform(&r)};
-            int free_ = 1;
-            for (uint32_t j = 0; j < k && free_; j++) {
-                double dx = min_image(p[0] - s.s.sub[2 * j], L), dy = min_image(p[1] - s.s.sub[2 * j + 1], L);
-                if (dx * dx + dy * dy < SIGMA_HS * SIGMA_HS) free_ = 0;
-            }
-            if (free_) {
-                s.s.sub[2 * k] = p[0], s.s.sub[2 * k + 1] = p[1];
-                break;
-            }
-        }
+    random_scatterers(&s, &r, nsub);
     place_grains(&s, &r, 0.33, 0.42, 60, 1, 200);
     for (uint32_t i = 0; i < n; i++) {
         s.s.vel[3 * i + 2] = -fabs(s.s.vel[3 * i + 2]) - 20; /* downwards, into the scatterers */

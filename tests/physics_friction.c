@@ -52,6 +52,7 @@
 
 #include "gs_model.h"
 #include "gs_sim.h"
+#include "sim_fixture.h"
 #include "tap.h"
 
 #define TN 7.1e-5
@@ -78,24 +79,6 @@ static void model_defaults(gs_model *m)
     for (int k = 0; k < GS_NTYPES; k++) m->mu[k] = MU;
     m->sigma_hs = SIGMA_HS;
     m->friction = GS_FRICTION_CAPPED;
-}
-
-static void sim_alloc(gs_sim *s, uint32_t n)
-{
-    gs_model_derive(&s->m);
-    s->s.n = n;
-    s->s.pos = calloc(3 * n, sizeof(double));
-    s->s.vel = calloc(3 * n, sizeof(double));
-    s->s.omega = calloc(3 * n, sizeof(double));
-    s->s.acc = calloc(3 * n, sizeof(double));
-    s->s.alpha = calloc(3 * n, sizeof(double));
-    s->max_overlap_frac = 0.05;
-}
-
-static void sim_release(gs_sim *s)
-{
-    gs_sim_free(s);
-    free(s->s.pos), free(s->s.vel), free(s->s.omega), free(s->s.acc), free(s->s.alpha), free(s->s.sub);
 }
 
 /* ---- 4. sliding until rolling ---- */

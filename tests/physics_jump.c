@@ -29,6 +29,7 @@
 #include "gs_sim.h"
 #include "gs_step.h"
 #include "gt_rng.h"
+#include "sim_fixture.h"
 #include "tap.h"
 
 #define SIGMA 0.44
@@ -42,8 +43,6 @@ typedef struct {
     unsigned seed;
     int pure; /* the pure Coulomb law instead of the capped one */
 } scene;
-
-static double min_image(double d, double L) { return d - L * nearbyint(d / L); }
 
 static void setup(gs_sim *s, const scene *sc, int jump)
 {
@@ -63,34 +62,13 @@ static void setup(gs_sim *s, const scene *sc, int jump)
     for (int k = 0; k < GS_NTYPES; k++) m->mu[k] = GS_PAPER_MU;
     m->sigma_hs = SIGMA_HS;
     m->friction = sc->pure ? GS_FRICTION_PURE : GS_FRICTION_CAPPED;
-    gs_model_derive(m);
     uint32_t n = sc->n;
-    s->s.n = n;
-    s->s.pos = calloc(3 * n, sizeof(double));
-    s->s.vel = calloc(3 * n, sizeof(double));
-    s->s.omega = calloc(3 * n, sizeof(double));
-    s->s.acc = calloc(3 * n, sizeof(double));
-    s->s.alpha = calloc(3 * n, sizeof(double));
-    s->max_overlap_frac = 0.05;
+    sim_alloc(s, n);
     s->jump = jump;
     gt_rng r;
     gt_rng_seed(&r, sc->seed);
     double L = sc->L;
-    s->s.nsub = sc->nsub;
-    s->s.sub = malloc(2 * (sc->nsub + 1) * sizeof(double));
-    for (uint32_t k = 0; k < sc->nsub; k++)
-        for (;;) {
-            double p[2] = {L * gt_rng_uniform(&r), L * gt_rng_uniform(&r)};
-            int free_ = 1;
-            for (uint32_t j = 0; j < k && free_; j++) {
-                double dx = min_image(p[0] - s->s.sub[2 * j], L), dy = min_image(p[1] - s->s.sub[2 * j + 1], L);
-                if (dx * dx + dy * dy < SIGMA_HS * SIGMA_HS) free_ = 0;
-            }
-            if (free_) {
-                s->s.sub[2 * k] = p[0], s->s.sub[2 * k + 1] = p[1];
-                break;
-            }
-        }
+    random_scatterers(s, &r, sc->nsub);
     /* grains above the scatterers' reach, not overlapping, moving at the
      * drive's speed scale */
     double vs = m->amplitude * m->w + 5, *x = s->s.pos;
@@ -109,12 +87,6 @@ static void setup(gs_sim *s, const scene *sc, int jump)
         }
         for (int c = 0; c < 3; c++) s->s.vel[3 * i + c] = vs * gt_rng_normal(&r);
     }
-}
-
-static void release(gs_sim *s)
-{
-    gs_sim_free(s);
-    free(s->s.pos), free(s->s.vel), free(s->s.omega), free(s->s.acc), free(s->s.alpha), free(s->s.sub);
 }
 
 /* Does grain i, at x, overlap anything (others at their current states)? */
@@ -161,7 +133,7 @@ static void test_certificates(const scene *sc, long nsteps)
        "searched %.2f %% of grain-steps, in contact %.2f %%",
        sc->name, nsteps, checked, missed, first_bad, 100 * frac,
        100.0 * (double)s.c.grain_steps_in_contact / (double)s.c.grain_steps);
-    release(&s);
+    sim_release(&s);
 }
 
 /* Steps until the largest position difference first exceeds each threshold. */
@@ -191,8 +163,8 @@ static divergence diverge(const scene *sc, int jump_b, int perturb_b, long nstep
             if (d.pass[t] < 0 && worst > thresholds[t]) d.pass[t] = k + 1;
     }
     if (rc) d.pass[0] = d.pass[1] = -2;
-    release(&a);
-    release(&b);
+    sim_release(&a);
+    sim_release(&b);
     return d;
 }
 
@@ -225,8 +197,8 @@ static void test_contacts(const scene *sc, long nsteps)
         diag("%s: contact-steps of type %d: plain %.0f, jump %.0f (5 sigma = %.0f)", sc->name, t, ca, cb, 5 * sd);
     }
     ok(good, "%s: contact-steps by type agree between jump and plain over %ld steps", sc->name, nsteps);
-    release(&a);
-    release(&b);
+    sim_release(&a);
+    sim_release(&b);
 }
 
 int main(void)
