@@ -633,17 +633,8 @@ static void test_rmax(void)
 
 int main(void)
 {
-    const char *bin = getenv("GRANULAR_BIN");
-    snprintf(tool, sizeof tool, "%s/rdf", bin ? bin : "build/bin");
-    if (access(tool, X_OK)) {
-        printf("1..0 # SKIP no %s\n", tool);
-        return 0;
-    }
-    snprintf(dir, sizeof dir, "%s/rdf-test-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-    if (!mkdtemp(dir)) {
-        printf("Bail out! cannot make a temporary directory: %s\n", strerror(errno));
-        return 1;
-    }
+    int st = tap_tool_and_dir("rdf", tool, sizeof tool, dir, sizeof dir);
+    if (st) return st < 0;
     test_three(1.0);
     test_three(0.44);
     test_edges();

@@ -769,17 +769,8 @@ static void test_errors(void)
 
 int main(void)
 {
-    const char *bin = getenv("GRANULAR_BIN");
-    snprintf(tool, sizeof tool, "%s/vdf", bin ? bin : "build/bin");
-    if (access(tool, X_OK)) {
-        printf("1..0 # SKIP no %s\n", tool);
-        return 0;
-    }
-    snprintf(dir, sizeof dir, "%s/vdf-test-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-    if (!mkdtemp(dir)) {
-        printf("Bail out! cannot make a temporary directory: %s\n", strerror(errno));
-        return 1;
-    }
+    int st = tap_tool_and_dir("vdf", tool, sizeof tool, dir, sizeof dir);
+    if (st) return st < 0;
     test_gaussian();
     test_laplace();
     test_bins();
