@@ -88,11 +88,11 @@ static void heap_remove(gs_sim *s, uint32_t i)
 
 /* ---- sleeping and waking -------------------------------------------------- */
 
-/* Wake grain i with its state at the current step. */
-static void wake(gs_sim *s, uint32_t i)
+/* Wake grain i with its state at step `step`. */
+static void wake(gs_sim *s, uint32_t i, uint64_t step)
 {
     double x[3], v[3];
-    gs_flight(s, i, s->s.step, x, v);
+    gs_flight(s, i, step, x, v);
     memcpy(&s->s.pos[3 * (size_t)i], x, sizeof x);
     memcpy(&s->s.vel[3 * (size_t)i], v, sizeof v);
     s->wake[i] = 0;
@@ -103,14 +103,12 @@ static void wake(gs_sim *s, uint32_t i)
  * to the new step): its state at the previous step, then the same move. */
 static void wake_all_moved(gs_sim *s)
 {
-    s->s.step--;
     while (s->nheap) {
         uint32_t i = s->heap[--s->nheap];
         s->hpos[i] = UINT32_MAX;
-        wake(s, i);
+        wake(s, i, s->s.step - 1);
         gs_predict_one(s, i);
     }
-    s->s.step++;
 }
 
 static int cmp_u64(const void *a, const void *b)
@@ -175,7 +173,7 @@ static void certify(gs_sim *s, double zf, double vzf)
             uint32_t j = s->nbr[q];
             if (s->wake[j] && (sph || s->relies[j])) {
                 heap_remove(s, j);
-                wake(s, j);
+                wake(s, j, step);
             }
             if (sph) keep[j] = 1;
         }
@@ -223,7 +221,7 @@ int gs_jump_step(gs_sim *s)
     while (s->nheap && s->hkey[0] <= s->s.step + 1) {
         uint32_t i = s->heap[0];
         heap_remove(s, i);
-        wake(s, i);
+        wake(s, i, s->s.step);
     }
     for (uint32_t q = 0; q < s->nact; q++) gs_predict_one(s, s->act[q]);
     s->s.step++;
