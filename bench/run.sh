@@ -97,7 +97,7 @@ echo " plain grain-step costs; searched%: grain-steps the jump integrator steppe
 
 echo
 echo "== simulator: cost against size at phi 0.15, Gamma 3.5, e_n 0.36 (jump; 0.3 s after placement)"
-printf '%-5s %-7s %-8s %9s %9s %10s %10s\n' L N scatterers "ns" "s/s" "max RSS MB" "rebuilds"
+printf '%-5s %-7s %-8s %9s %9s %10s %10s %12s\n' L N scatterers "ns" "s/s" "max RSS MB" "rebuilds" "pair lists"
 for L in 16 32 64 160; do
     n=$(awk -v l=$L 'BEGIN { printf "%d", 1680 * 0.15 * (l / 16)^2 + 0.5 }')
     ns=$(awk -v l=$L 'BEGIN { printf "%d", 4100 * (l / 16)^2 + 0.5 }')
@@ -106,9 +106,9 @@ for L in 16 32 64 160; do
         --every 0.01 --seed 5 -o /dev/null >"$D/scale-$L.err" 2>&1 || true
     awk -v L="$L" -v n="$n" -v ns="$ns" '
         /ns per grain-step/ { for (i = 1; i <= NF; i++) { if ($i == "ns") c = $(i - 1); if ($i == "simulated") r = $(i - 1) } }
-        /neighbour lists built/ { b = $5 }
+        /neighbour lists built/ { b = $5; p = $(NF - 5) }
         /^rss / { m = $2 / 1024 }
-        END { printf "%-5s %-7s %-8s %9s %9.4g %10.1f %10s\n", L, n, ns, c, 1 / r, m, b }' "$D/scale-$L.err"
+        END { printf "%-5s %-7s %-8s %9s %9.4g %10.1f %10s %12s\n", L, n, ns, c, 1 / r, m, b, p }' "$D/scale-$L.err"
 done
 echo "(ns: per grain-step; max RSS: the whole process, frames written every 0.01 s)"
 

@@ -111,12 +111,12 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
     return t;
 }
 
-/* Neighbour entry q of grain i: the separation d = x - xj less the image
- * offset of the lists, and its length. */
-static double pair_sep(const gs_sim *s, uint32_t q, const double *x, const double *xj, double d[3])
+/* Neighbour entry e of a grain at x: the separation d = x - xj less the
+ * image offset of the lists, and its length. */
+static double pair_sep(const gs_pair_entry *e, const double *x, const double *xj, double d[3])
 {
-    d[0] = x[0] - xj[0] - s->nbr_off[2 * q];
-    d[1] = x[1] - xj[1] - s->nbr_off[2 * q + 1];
+    d[0] = x[0] - xj[0] - e->ox;
+    d[1] = x[1] - xj[1] - e->oy;
     d[2] = x[2] - xj[2];
     return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 }
@@ -133,11 +133,12 @@ double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
 {
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
     double t = gs_wall_free_time(s, i, zf, vzf);
-    for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1] && t > 0; q++) {
-        uint32_t j = s->nbr[q];
+    const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
+    for (uint32_t q = 0; q < s->nb_count[i] && t > 0; q++) {
+        uint32_t j = list[q].j;
         double xj[3], vj[3], d[3];
         gs_current(s, j, xj, vj);
-        double r = pair_sep(s, q, x, xj, d);
+        double r = pair_sep(&list[q], x, xj, d);
         t = gs_lo(t, free_pair_time(r - s->m.sigma - slack(&s->m), d, r, v, vj));
     }
     return t;
@@ -176,12 +177,13 @@ double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
     double tw = gs_wall_free_time(s, i, zf, vzf), tx = tw, te = tw;
     double speed_i = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1] && te > 0; q++) {
-        uint32_t j = s->nbr[q];
+    const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
+    for (uint32_t q = 0; q < s->nb_count[i] && te > 0; q++) {
+        uint32_t j = list[q].j;
         if (s->sphere_touched[j]) return *relies = 0, 0.0;
         double xj[3], vj[3], d[3];
         gs_current(s, j, xj, vj);
-        double r = pair_sep(s, q, x, xj, d), gap = r - s->m.sigma - slack(&s->m);
+        double r = pair_sep(&list[q], x, xj, d), gap = r - s->m.sigma - slack(&s->m);
         if (gap <= 0) return *relies = 0, 0.0;
         double t_e = energy_free_time(s, gap, speed_i, j, vj, vzf);
         te = gs_lo(te, t_e);
@@ -207,8 +209,9 @@ void gs_freeflight_update(gs_sim *s)
     for (uint32_t t = 0; t < s->ntouched; t++) {
         uint32_t i = s->tlist[t];
         ns[i] = 0;
-        for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++)
-            if (ns[s->nbr[q]] > step + 1) ns[s->nbr[q]] = step + 1;
+        const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
+        for (uint32_t q = 0; q < s->nb_count[i]; q++)
+            if (ns[list[q].j] > step + 1) ns[list[q].j] = step + 1;
     }
     /* Grains searched this step and found free get a new certificate: the
      * steps step+1 .. step+k are contact-free, with one step of margin. */

@@ -16,11 +16,14 @@
  *     neighbour's free flight (relies[]): its state now is computed, its
  *     scatterer list refreshed if it moved too far, and it is searched from
  *     the next step on;
- *   - when the pair lists are rebuilt, with every other grain.
+ *   - when an awake grain that strayed skin/2 from where its pair list was
+ *     made gets a new one that lists it (its certificate did not know that
+ *     grain): its state at the previous step is computed and it is moved and
+ *     searched with the awake grains.
  * The result differs from the plain integrator's only by rounding: the
  * closed form rounds differently from step-by-step sums.  Everything here
- * depends only on the state, the lists, wake[], anchor[] and relies[] (all
- * checkpointed), never on the order of the queue or of the awake list, so a
+ * depends only on the state, wake[], anchor[], relies[] and the lists' refs
+ * (all checkpointed), never on the order of the queue or of the awake list, so a
  * resumed run gives the same bits.
  */
 #include <math.h>
@@ -99,16 +102,31 @@ static void wake(gs_sim *s, uint32_t i, uint64_t step)
     s->act[s->nact++] = i;
 }
 
-/* Wake every sleeper in the middle of a step (the awake grains have moved
- * to the new step): its state at the previous step, then the same move. */
-static void wake_all_moved(gs_sim *s)
+/* Wake sleeper i in the middle of a step (the awake grains have moved to
+ * the new step): its state at the previous step, then the same move. */
+static void wake_moved(gs_sim *s, uint32_t i)
 {
-    while (s->nheap) {
-        uint32_t i = s->heap[--s->nheap];
-        s->hpos[i] = UINT32_MAX;
-        wake(s, i, s->s.step - 1);
-        gs_predict_one(s, i);
+    heap_remove(s, i);
+    wake(s, i, s->s.step - 1);
+    gs_predict_one(s, i);
+}
+
+/* New pair lists for the awake grains that strayed skin/2 from their refs
+ * (sleepers never do); the sleepers they gain as neighbours wake.  Those
+ * woken are appended to the awake list, and have not strayed.  The lists
+ * and the set woken depend only on the refs, not on the order.  0, or -1
+ * out of memory. */
+static int refresh_strays(gs_sim *s)
+{
+    for (uint32_t q = 0; q < s->nact; q++) {
+        uint32_t i = s->act[q];
+        if (!gs_pair_stale(s, i)) continue;
+        int added = gs_pair_refresh(s, i);
+        if (added < 0) return -1;
+        for (int a = 0; a < added; a++)
+            if (s->wake[s->nb_added[a]]) wake_moved(s, s->nb_added[a]);
     }
+    return 0;
 }
 
 static int cmp_u64(const void *a, const void *b)
@@ -121,25 +139,38 @@ static int cmp_u64(const void *a, const void *b)
  * forces of those touching are summed in the order of the pair list (lower
  * index, then the higher's place in its list), whatever the order of the
  * awake list: a fixed order. */
-static void awake_pairs(gs_sim *s)
+static int awake_pairs(gs_sim *s)
 {
     const double *x = s->s.pos;
     double sg2 = s->m.sigma * s->m.sigma;
-    uint32_t nc = 0;
-    uint64_t *key = s->cpair_key;
+    size_t nc = 0;
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
-        for (uint32_t p = s->pair_start[i]; p < s->pair_start[i + 1]; p++) {
-            const gs_pair_entry *e = &s->pair[p];
+        const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
+        for (uint32_t p = 0; p < s->nb_count[i]; p++) {
+            const gs_pair_entry *e = &list[p];
             uint32_t j = e->j;
-            if (s->wake[j]) continue;
+            if (j < i || s->wake[j]) continue; /* each pair once; a sleeper touches nothing */
             double d0 = x[3 * i] - x[3 * j] - e->ox, d1 = x[3 * i + 1] - x[3 * j + 1] - e->oy;
             double d2 = x[3 * i + 2] - x[3 * j + 2];
-            if (d0 * d0 + d1 * d1 + d2 * d2 < sg2) key[nc++] = (uint64_t)i << 32 | p;
+            if (d0 * d0 + d1 * d1 + d2 * d2 >= sg2) continue;
+            if (nc == s->cpair_cap) {
+                size_t cap = 2 * nc + 64;
+                uint64_t *k = realloc(s->cpair_key, cap * sizeof *k);
+                if (!k) return -1;
+                s->cpair_key = k;
+                s->cpair_cap = cap;
+            }
+            s->cpair_key[nc++] = (uint64_t)i << 32 | p;
         }
     }
+    uint64_t *key = s->cpair_key;
     if (nc > 1) qsort(key, nc, sizeof *key, cmp_u64);
-    for (uint32_t c = 0; c < nc; c++) gs_pair(s, (uint32_t)(key[c] >> 32), &s->pair[(uint32_t)key[c]]);
+    for (size_t c = 0; c < nc; c++) {
+        uint32_t i = (uint32_t)(key[c] >> 32);
+        gs_pair(s, i, s->nb + (size_t)i * s->nb_cap + (uint32_t)key[c]);
+    }
+    return 0;
 }
 
 /* Seconds until grain i (awake, moving freely) is skin/2 away, horizontally,
@@ -169,13 +200,35 @@ static void certify(gs_sim *s, double zf, double vzf)
         /* a grain-grain contact breaks every bound on where i goes; any
          * contact breaks the free flight some certificates count on */
         int sph = s->sphere_touched[i];
-        for (uint32_t q = s->nbr_start[i]; q < s->nbr_start[i + 1]; q++) {
-            uint32_t j = s->nbr[q];
+        const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
+        for (uint32_t q = 0; q < s->nb_count[i]; q++) {
+            uint32_t j = list[q].j;
             if (s->wake[j] && (sph || s->relies[j])) {
                 heap_remove(s, j);
                 wake(s, j, step);
             }
             if (sph) keep[j] = 1;
+        }
+    }
+    /* a grain about to be certified that has come skin/4 from where its
+     * pair list was made gets a new one, so that skin_time does not cut its
+     * flight short; the sleepers the list gains wake, since their
+     * certificates did not know it (and are certified in turn: the set is
+     * the same in any order) */
+    double lim = 0.0625 * s->skin * s->skin;
+    for (uint32_t q = 0; q < s->nact; q++) {
+        uint32_t i = s->act[q];
+        if (keep[i] || gs_moved2(s, s->ref, i) <= lim) continue;
+        int added = gs_pair_refresh(s, i);
+        if (added < 0) {
+            if (!s->fail.code) s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+            break;
+        }
+        for (int a = 0; a < added; a++) {
+            uint32_t j = s->nb_added[a];
+            if (!s->wake[j]) continue;
+            heap_remove(s, j);
+            wake(s, j, step);
         }
     }
     /* a grain woken here may have slept farther than skin_scat/2 from where
@@ -225,15 +278,7 @@ int gs_jump_step(gs_sim *s)
     }
     for (uint32_t q = 0; q < s->nact; q++) gs_predict_one(s, s->act[q]);
     s->s.step++;
-    /* sleepers stay within skin/2 by construction: only the awake can make
-     * the lists stale */
-    if (gs_lists_stale_among(s, s->act, s->nact)) {
-        wake_all_moved(s);
-        if (gs_sim_build_lists(s)) {
-            s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
-            return s->fail.code;
-        }
-    } else if (gs_scat_refresh_stale(s, s->act, s->nact)) {
+    if (refresh_strays(s) || gs_scat_refresh_stale(s, s->act, s->nact)) {
         s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
         return s->fail.code;
     }
@@ -242,7 +287,10 @@ int gs_jump_step(gs_sim *s)
     if (s->nact) gs_floor_motion(m, (double)s->s.step * m->dt, &zf, &vzf);
     gs_touched_reset(s);
     for (uint32_t q = 0; q < s->nact; q++) gs_walls(s, s->act[q], zf, vzf);
-    awake_pairs(s);
+    if (awake_pairs(s)) {
+        s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+        return s->fail.code;
+    }
     s->c.grain_steps_searched += s->nact;
     s->c.grain_steps_in_contact += s->ntouched;
     s->c.grain_steps += s->s.n;

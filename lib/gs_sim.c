@@ -16,12 +16,6 @@
 #include "gs_sim.h"
 #include "gs_step.h"
 
-static double wrap(double x, double L)
-{
-    double w = x - L * gs_floor(x / L);
-    return w >= L ? 0 : w;
-}
-
 static void *xcalloc(size_t n, size_t size, int *bad)
 {
     void *p = calloc(n ? n : 1, size);
@@ -47,10 +41,12 @@ int gs_sim_init(gs_sim *s)
     s->relies = xcalloc(n, 1, &bad);
     s->ref = xcalloc(2 * (size_t)n, sizeof(double), &bad);
     s->sref = xcalloc(2 * (size_t)n, sizeof(double), &bad);
-    s->pair_start = xcalloc((size_t)n + 1, sizeof(uint32_t), &bad);
+    s->nb_count = xcalloc(n, sizeof(uint32_t), &bad);
     s->scat_count = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
-    s->nbr_start = xcalloc((size_t)n + 2, sizeof(uint32_t), &bad);
+    s->cell_prev = xcalloc(n, sizeof(uint32_t), &bad);
+    s->cell_of = xcalloc(n, sizeof(uint32_t), &bad);
+    s->nb_added = xcalloc(n, sizeof(uint32_t), &bad);
     s->next_search = xcalloc(n, sizeof(uint64_t), &bad);
     s->tlist = xcalloc(n, sizeof(uint32_t), &bad);
     s->prev_tlist = xcalloc(n, sizeof(uint32_t), &bad);
@@ -71,7 +67,7 @@ int gs_sim_init(gs_sim *s)
     s->nc = (int)floor(L / (s->m.sigma + s->skin));
     if (s->nc < 3) s->nc = 0;
     s->cell = s->nc ? L / s->nc : L;
-    s->cell_start = xcalloc(s->nc ? (size_t)s->nc * s->nc : 1, sizeof(uint32_t), &bad);
+    s->cell_head = xcalloc(s->nc ? (size_t)s->nc * s->nc : 1, sizeof(uint32_t), &bad);
     /* Scatterer grid: cells at least the list range rc + skin. */
     s->ns = (int)floor(L / (s->m.rc_scat + s->skin_scat));
     if (s->ns < 3) s->ns = 1;
@@ -85,7 +81,7 @@ int gs_sim_init(gs_sim *s)
     uint32_t *count = calloc(ncell + 1, sizeof(uint32_t));
     if (!count) return -1;
     for (uint32_t k = 0; k < nsub; k++) {
-        int cx = (int)(wrap(s->s.sub[2 * k], L) / s->scell), cy = (int)(wrap(s->s.sub[2 * k + 1], L) / s->scell);
+        int cx = (int)(gs_wrap(s->s.sub[2 * k], L) / s->scell), cy = (int)(gs_wrap(s->s.sub[2 * k + 1], L) / s->scell);
         if (cx >= s->ns) cx = s->ns - 1;
         if (cy >= s->ns) cy = s->ns - 1;
         count[(size_t)cy * s->ns + cx + 1]++;
@@ -93,7 +89,7 @@ int gs_sim_init(gs_sim *s)
     for (size_t c = 0; c < ncell; c++) count[c + 1] += count[c];
     memcpy(s->sgrid_start, count, (ncell + 1) * sizeof(uint32_t));
     for (uint32_t k = 0; k < nsub; k++) {
-        int cx = (int)(wrap(s->s.sub[2 * k], L) / s->scell), cy = (int)(wrap(s->s.sub[2 * k + 1], L) / s->scell);
+        int cx = (int)(gs_wrap(s->s.sub[2 * k], L) / s->scell), cy = (int)(gs_wrap(s->s.sub[2 * k + 1], L) / s->scell);
         if (cx >= s->ns) cx = s->ns - 1;
         if (cy >= s->ns) cy = s->ns - 1;
         uint32_t q = count[(size_t)cy * s->ns + cx]++;
@@ -118,15 +114,16 @@ void gs_sim_free(gs_sim *s)
     free(s->relies);
     free(s->ref);
     free(s->sref);
-    free(s->pair_start);
-    free(s->pair);
+    free(s->nb_count);
+    free(s->nb);
+    free(s->nb_scratch);
+    free(s->nb_added);
     free(s->scat_count);
     free(s->scat);
-    free(s->cell_start);
+    free(s->cell_head);
     free(s->cell_next);
-    free(s->nbr_start);
-    free(s->nbr);
-    free(s->nbr_off);
+    free(s->cell_prev);
+    free(s->cell_of);
     free(s->next_search);
     free(s->tlist);
     free(s->prev_tlist);
@@ -144,242 +141,6 @@ void gs_sim_free(gs_sim *s)
     free(s->sgrid_index);
     free(s->sgrid_xy);
     free(s->cpair_key);
-}
-
-/* ---- neighbour lists ---------------------------------------------------- */
-
-static int cmp_pair(const void *a, const void *b)
-{
-    uint32_t x = ((const gs_pair_entry *)a)->j, y = ((const gs_pair_entry *)b)->j;
-    return (x > y) - (x < y);
-}
-
-/* Lists are built from the horizontal positions saved in s->ref. */
-static int push_pair(gs_sim *s, size_t *np, uint32_t i, uint32_t j)
-{
-    const double *x = s->ref;
-    double L = s->m.L, rl = s->m.sigma + s->skin;
-    double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
-    double ox = L * gs_round(dx / L), oy = L * gs_round(dy / L);
-    dx -= ox;
-    dy -= oy;
-    if (dx * dx + dy * dy >= rl * rl) return 0;
-    if (*np == s->pair_cap) {
-        size_t cap = s->pair_cap ? 2 * s->pair_cap : 1024;
-        gs_pair_entry *p = realloc(s->pair, cap * sizeof *p);
-        if (!p) return -1;
-        s->pair = p;
-        s->pair_cap = cap;
-    }
-    s->pair[(*np)++] = (gs_pair_entry){j, ox, oy};
-    return 0;
-}
-
-/* Grain pairs within sigma + skin, each once (in the list of the lower index). */
-static int build_pairs(gs_sim *s)
-{
-    uint32_t n = s->s.n;
-    size_t np = 0;
-    int nc = s->nc;
-    if (nc) {
-        for (int c = 0; c < nc * nc; c++) s->cell_start[c] = UINT32_MAX;
-        for (uint32_t i = n; i-- > 0;) {
-            int cx = (int)(wrap(s->ref[2 * i], s->m.L) / s->cell), cy = (int)(wrap(s->ref[2 * i + 1], s->m.L) / s->cell);
-            if (cx >= nc) cx = nc - 1;
-            if (cy >= nc) cy = nc - 1;
-            uint32_t c = (uint32_t)(cy * nc + cx);
-            s->cell_next[i] = s->cell_start[c];
-            s->cell_start[c] = i;
-        }
-    }
-    for (uint32_t i = 0; i < n; i++) {
-        s->pair_start[i] = (uint32_t)np;
-        if (!nc) {
-            for (uint32_t j = i + 1; j < n; j++)
-                if (push_pair(s, &np, i, j)) return -1;
-        } else {
-            int cx = (int)(wrap(s->ref[2 * i], s->m.L) / s->cell), cy = (int)(wrap(s->ref[2 * i + 1], s->m.L) / s->cell);
-            if (cx >= nc) cx = nc - 1;
-            if (cy >= nc) cy = nc - 1;
-            for (int dy = -1; dy <= 1; dy++)
-                for (int dx = -1; dx <= 1; dx++) {
-                    int gx = (cx + dx + nc) % nc, gy = (cy + dy + nc) % nc;
-                    for (uint32_t j = s->cell_start[gy * nc + gx]; j != UINT32_MAX; j = s->cell_next[j])
-                        if (j > i && push_pair(s, &np, i, j)) return -1;
-                }
-        }
-        if (np > s->pair_start[i]) qsort(s->pair + s->pair_start[i], np - s->pair_start[i], sizeof *s->pair, cmp_pair);
-        if (np > UINT32_MAX) return -1;
-    }
-    s->pair_start[n] = (uint32_t)np;
-    return 0;
-}
-
-/* Scatterers within rc + skin_scat of grain i's sref, horizontally.
- * 1: list full. */
-static int build_scat_one(gs_sim *s, uint32_t i)
-{
-    const gs_model *m = &s->m;
-    double L = m->L, rl = m->rc_scat + s->skin_scat;
-    double xi = s->sref[2 * i], yi = s->sref[2 * i + 1];
-    double xw = wrap(xi, L), yw = wrap(yi, L);
-    int ns = s->ns;
-    int cx = (int)(xw / s->scell), cy = (int)(yw / s->scell);
-    if (cx >= ns) cx = ns - 1;
-    if (cy >= ns) cy = ns - 1;
-    int span = ns >= 3 ? 1 : 0;
-    gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
-    uint32_t cnt = 0;
-    for (int dy = -span; dy <= span; dy++)
-        for (int dx = -span; dx <= span; dx++) {
-            int gx = (cx + dx + ns) % ns, gy = (cy + dy + ns) % ns;
-            size_t g = (size_t)gy * ns + gx;
-            for (uint32_t q = s->sgrid_start[g]; q < s->sgrid_start[g + 1]; q++) {
-                uint32_t k = s->sgrid_index[q];
-                /* the image nearest the grain, computed from (k, image) alone
-                 * so that every build gives the same bits */
-                double X = s->sgrid_xy[2 * (size_t)q], Y = s->sgrid_xy[2 * (size_t)q + 1];
-                X += L * gs_round((xi - X) / L);
-                Y += L * gs_round((yi - Y) / L);
-                double ddx = xi - X, ddy = yi - Y;
-                if (ddx * ddx + ddy * ddy >= rl * rl) continue;
-                if (cnt == s->scat_cap) return 1;
-                list[cnt++] = (gs_scat_entry){k, X, Y};
-            }
-        }
-    /* by index, so that forces are summed in a fixed order (insertion:
-     * lists are short) */
-    for (uint32_t q = 1; q < cnt; q++) {
-        gs_scat_entry e = list[q];
-        uint32_t p = q;
-        while (p > 0 && list[p - 1].k > e.k) list[p] = list[p - 1], p--;
-        list[p] = e;
-    }
-    s->scat_count[i] = cnt;
-    return 0;
-}
-
-/* Every scatterer list, from sref, growing the storage until they fit. */
-static int build_scat_all(gs_sim *s)
-{
-    uint32_t n = s->s.n;
-    if (!s->s.nsub) return 0;
-    for (;;) {
-        if (!s->scat_cap) {
-            s->scat_cap = 16;
-            s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
-            if (!s->scat) return -1;
-        }
-        int full = 0;
-        for (uint32_t i = 0; i < n && !full; i++) full = build_scat_one(s, i);
-        if (!full) return 0;
-        /* storage that can overflow grows and retries */
-        s->scat_cap *= 2;
-        free(s->scat);
-        s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
-        if (!s->scat) return -1;
-    }
-}
-
-/* Squared horizontal distance of grain i from where ref (2 n) holds it. */
-static double moved2(const gs_sim *s, const double *ref, uint32_t i)
-{
-    double dx = s->s.pos[3 * i] - ref[2 * i], dy = s->s.pos[3 * i + 1] - ref[2 * i + 1];
-    return dx * dx + dy * dy;
-}
-
-int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n)
-{
-    if (!s->s.nsub) return 0;
-    double lim = 0.25 * s->skin_scat * s->skin_scat;
-    for (uint32_t q = 0; q < n; q++) {
-        uint32_t i = list[q];
-        if (moved2(s, s->sref, i) <= lim) continue;
-        s->sref[2 * i] = s->s.pos[3 * i];
-        s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
-        if (build_scat_one(s, i) && build_scat_all(s)) return -1;
-        s->scat_refreshes++;
-    }
-    return 0;
-}
-
-static int build_from_ref(gs_sim *s)
-{
-    uint32_t n = s->s.n;
-    if (build_pairs(s) || build_scat_all(s)) return -1;
-    /* room for every listed pair touching at once (the jump integrator's) */
-    if (s->pair_start[n] + 1 > s->cpair_cap) {
-        free(s->cpair_key);
-        s->cpair_cap = (size_t)s->pair_start[n] + 64;
-        s->cpair_key = malloc(s->cpair_cap * sizeof *s->cpair_key);
-        if (!s->cpair_key) return -1;
-    }
-    /* both directions, for the free-flight certificates */
-    size_t np = s->pair_start[n];
-    if (2 * np > s->nbr_cap) {
-        free(s->nbr);
-        free(s->nbr_off);
-        s->nbr_cap = 2 * np + 64;
-        s->nbr = malloc(s->nbr_cap * sizeof *s->nbr);
-        s->nbr_off = malloc(2 * s->nbr_cap * sizeof *s->nbr_off);
-        if (!s->nbr || !s->nbr_off) return -1;
-    }
-    memset(s->nbr_start, 0, ((size_t)n + 2) * sizeof(uint32_t));
-    for (uint32_t i = 0; i < n; i++)
-        for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++) {
-            s->nbr_start[i + 2]++;
-            s->nbr_start[s->pair[q].j + 2]++;
-        }
-    for (uint32_t i = 0; i < n; i++) s->nbr_start[i + 2] += s->nbr_start[i + 1];
-    for (uint32_t i = 0; i < n; i++)
-        for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++) {
-            const gs_pair_entry *e = &s->pair[q];
-            uint32_t a = s->nbr_start[i + 1]++, b = s->nbr_start[e->j + 1]++;
-            s->nbr[a] = e->j;
-            s->nbr_off[2 * a] = e->ox;
-            s->nbr_off[2 * a + 1] = e->oy;
-            s->nbr[b] = i;
-            s->nbr_off[2 * b] = -e->ox;
-            s->nbr_off[2 * b + 1] = -e->oy;
-        }
-    return 0;
-}
-
-int gs_sim_restore_lists(gs_sim *s)
-{
-    return build_from_ref(s);
-}
-
-int gs_sim_build_lists(gs_sim *s)
-{
-    uint32_t n = s->s.n;
-    for (uint32_t i = 0; i < n; i++) {
-        s->ref[2 * i] = s->sref[2 * i] = s->s.pos[3 * i];
-        s->ref[2 * i + 1] = s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
-    }
-    if (build_from_ref(s)) return -1;
-    /* new lists: every certificate was made against the old ones */
-    memset(s->next_search, 0, n * sizeof(uint64_t));
-    s->rebuilds++;
-    return 0;
-}
-
-/* Lists stay valid while no grain has moved skin/2 horizontally: two grains
- * can then have closed in by at most the skin. */
-static int lists_stale(const gs_sim *s)
-{
-    double lim = 0.25 * s->skin * s->skin;
-    for (uint32_t i = 0; i < s->s.n; i++)
-        if (moved2(s, s->ref, i) > lim) return 1;
-    return 0;
-}
-
-int gs_lists_stale_among(const gs_sim *s, const uint32_t *list, uint32_t n)
-{
-    double lim = 0.25 * s->skin * s->skin;
-    for (uint32_t q = 0; q < n; q++)
-        if (moved2(s, s->ref, list[q]) > lim) return 1;
-    return 0;
 }
 
 /* Record a contact for the counters and the overlap guard. */
@@ -437,8 +198,9 @@ static void grain_pairs(gs_sim *s)
     const uint64_t *ns = s->next_search;
     for (uint32_t i = 0; i < s->s.n; i++) {
         if (ns[i] > step) continue;
-        for (uint32_t q = s->pair_start[i]; q < s->pair_start[i + 1]; q++)
-            if (ns[s->pair[q].j] <= step) gs_pair(s, i, &s->pair[q]);
+        const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
+        for (uint32_t q = 0; q < s->nb_count[i]; q++) /* each pair once, from its lower index */
+            if (list[q].j > i && ns[list[q].j] <= step) gs_pair(s, i, &list[q]);
     }
 }
 
@@ -625,7 +387,7 @@ int gs_sim_step(gs_sim *s)
     if (s->jump) return gs_jump_step(s);
     move_predict(s);
     s->s.step++;
-    if (lists_stale(s) && gs_sim_build_lists(s)) {
+    if (gs_lists_stale(s) && gs_sim_build_lists(s)) {
         s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
         return s->fail.code;
     }

@@ -42,10 +42,11 @@ enum { GS_OK = 0, GS_EOVERLAP = 1, GS_ENAN = 2, GS_ENOMEM = 3 };
 /* Neighbour lists with a skin (Verlet lists), in the horizontal plane: the
  * plates confine the grains to a layer, so only x and y decide who can meet.
  * Lists are rebuilt when some grain has moved more than skin/2 since the last
- * build.  Each entry carries the periodic image offset fixed at build time,
- * so the step never wraps coordinates, and lists are sorted by index so that
- * forces are summed in an order that does not depend on when the lists were
- * built: a resumed run adds exactly the same numbers in the same order. */
+ * build (the jump integrator rebuilds that grain's alone: gs_lists.c).  Each
+ * entry carries the periodic image offset fixed at build time, so the step
+ * never wraps coordinates, and lists are sorted by index so that forces are
+ * summed in an order that does not depend on when the lists were built: a
+ * resumed run adds exactly the same numbers in the same order. */
 typedef struct {
     uint32_t j;
     double ox, oy; /* d = r_i - r_j - (ox, oy) is the minimum image */
@@ -58,9 +59,10 @@ typedef struct {
 
 /* List skins, in units of sigma.  The step integrators (plain, skip) look
  * at every listed candidate of every grain each step: a thin skin.  The jump
- * integrator looks only at awake grains, but a rebuild of the pair lists
- * wakes every grain: a thick skin for pairs (few at these densities), and
- * per-grain scatterer lists refreshed on their own with a thin one. */
+ * integrator looks only at awake grains and refreshes each grain's lists
+ * on its own, but a refresh wakes the sleepers it adds as neighbours and a
+ * sleeper may not stray skin/2: a thick skin for pairs (few at these
+ * densities), and a thin one for scatterers. */
 #define GS_SKIN_STEP 0.1
 #define GS_SKIN_JUMP 0.2
 #define GS_SKIN_SCAT_JUMP 0.03
@@ -91,16 +93,16 @@ typedef struct {
     double *ref;                  /* 2 n: horizontal positions at the last build */
     double *sref;                 /* 2 n: the same for each grain's scatterer list */
     uint64_t scat_refreshes;      /* scatterer lists rebuilt one by one */
-    uint32_t *pair_start;         /* n + 1, CSR into pair */
-    gs_pair_entry *pair;
-    size_t pair_cap;
+    uint32_t *nb_count;           /* n: each grain's neighbours (gs_lists.c) */
+    gs_pair_entry *nb;            /* n * nb_cap, each grain's sorted by j */
+    uint32_t nb_cap;
+    gs_pair_entry *nb_scratch;    /* 2 nb_cap, for gs_pair_refresh */
+    uint32_t *nb_added;           /* n: the neighbours gs_pair_refresh added */
+    uint64_t pair_refreshes;      /* pair lists rebuilt one by one */
     uint32_t *scat_count;         /* n */
     gs_scat_entry *scat;          /* n * scat_cap */
     uint32_t scat_cap;
     uint64_t rebuilds;
-    uint32_t *nbr_start, *nbr;    /* both directions of the pair list (n + 1, CSR) */
-    double *nbr_off;              /* 2 per nbr entry: the image offset, as in gs_pair_entry */
-    size_t nbr_cap;
     /* free-flight skipping (gs_freeflight.c): grain i provably touches
      * nothing before step next_search[i], so its contact search is skipped
      * until then (0: search every step); its motion is still integrated every
@@ -117,15 +119,16 @@ typedef struct {
     uint64_t *anchor, *wake;
     unsigned char *relies;        /* a sleeper's certificate assumed its free neighbours stay free */
     uint32_t *act, nact;          /* in no particular order */
-    uint64_t *cpair_key;          /* this step's touching pairs (pair list entries) */
+    uint64_t *cpair_key;          /* this step's touching pairs: i << 32 | place in i's list */
     size_t cpair_cap;
     uint32_t *heap, *hpos, nheap; /* hpos[i]: i's place in heap, UINT32_MAX if none */
     uint64_t *hkey;               /* wake step of heap[p] */
     double *view_pos, *view_vel;  /* gs_sim_view's output, 3 n each */
-    /* cell grid for building grain lists */
+    /* cell grid over ref, for finding neighbours */
     int nc;                       /* cells per side, 0 = all pairs */
     double cell;
-    uint32_t *cell_start, *cell_next;
+    uint32_t *cell_head;          /* nc * nc: first grain, UINT32_MAX if none */
+    uint32_t *cell_next, *cell_prev, *cell_of; /* n: a doubly linked list per cell */
     /* scatterer grid (fixed, floor frame) */
     int ns;
     double scell;

@@ -57,8 +57,13 @@ static inline void gs_correct_one(gs_sim *s, size_t k0, double hdt, double im, d
 }
 /* Zero the forces and torques of the touched grains, for the next step. */
 void gs_clear_touched_forces(gs_sim *s);
-/* Some grain of list[0..n) has moved more than skin/2 since the build. */
-int gs_lists_stale_among(const gs_sim *s, const uint32_t *list, uint32_t n);
+/* Neighbour lists (gs_lists.c).  Some grain has moved more than skin/2
+ * from its ref. */
+int gs_lists_stale(const gs_sim *s);
+/* A new pair list for grain i from its position now (its ref is reset):
+ * the number of neighbours it gained, listed in s->nb_added; -1 when out of
+ * memory. */
+int gs_pair_refresh(gs_sim *s, uint32_t i);
 /* Rebuild the scatterer list of each grain of list[0..n) that has moved
  * more than skin_scat/2 from its sref.  0, or -1 out of memory. */
 int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n);
@@ -84,6 +89,24 @@ static inline double gs_floor(double x)
 {
     double r = gs_round(x);
     return r > x ? r - 1 : r;
+}
+/* x wrapped into [0, L) */
+static inline double gs_wrap(double x, double L)
+{
+    double w = x - L * gs_floor(x / L);
+    return w >= L ? 0 : w;
+}
+
+/* Squared horizontal distance of grain i from where ref (2 n) holds it. */
+static inline double gs_moved2(const gs_sim *s, const double *ref, uint32_t i)
+{
+    double dx = s->s.pos[3 * i] - ref[2 * i], dy = s->s.pos[3 * i + 1] - ref[2 * i + 1];
+    return dx * dx + dy * dy;
+}
+/* Grain i has moved more than skin/2 from its pair list's ref. */
+static inline int gs_pair_stale(const gs_sim *s, uint32_t i)
+{
+    return gs_moved2(s, s->ref, i) > 0.25 * s->skin * s->skin;
 }
 
 /* Where grain i is at step `step` and how fast it goes, when it is in free

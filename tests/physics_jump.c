@@ -107,17 +107,49 @@ static int overlaps(gs_sim *s, uint32_t i, const double *x, const double *pos, d
     return 0;
 }
 
+/* The pair lists are what the refs say, by brute force: j in i's list, in
+ * order of j, with the nearest image's offset, exactly when the refs are
+ * closer than sigma + skin; and every grain is within skin/2 of its ref, so
+ * an unlisted pair cannot touch.  The number of grains for which not. */
+static long lists_wrong(const gs_sim *s, const double *pos)
+{
+    const gs_model *m = &s->m;
+    double L = m->L, rl = m->sigma + s->skin;
+    long wrong = 0;
+    for (uint32_t i = 0; i < s->s.n; i++) {
+        const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
+        uint32_t q = 0;
+        int bad = 0;
+        for (uint32_t j = 0; j < s->s.n; j++) {
+            if (j == i) continue;
+            double dx = s->ref[2 * i] - s->ref[2 * j], dy = s->ref[2 * i + 1] - s->ref[2 * j + 1];
+            double ox = L * nearbyint(dx / L), oy = L * nearbyint(dy / L);
+            if ((dx - ox) * (dx - ox) + (dy - oy) * (dy - oy) >= rl * rl) continue;
+            if (q >= s->nb_count[i] || list[q].j != j || list[q].ox != ox || list[q].oy != oy) bad = 1;
+            q++;
+        }
+        double mx = pos[3 * i] - s->ref[2 * i], my = pos[3 * i + 1] - s->ref[2 * i + 1];
+        if (q != s->nb_count[i] || mx * mx + my * my > 0.25 * s->skin * s->skin * (1 + 1e-9)) bad = 1;
+        wrong += bad;
+    }
+    return wrong;
+}
+
 static void test_certificates(const scene *sc, long nsteps)
 {
     gs_sim s;
     setup(&s, sc, 1);
     int rc = gs_sim_init(&s) || gs_sim_prime(&s);
-    long checked = 0, missed = 0, first_bad = -1;
+    long checked = 0, missed = 0, first_bad = -1, lists_checked = 0, lists_bad = 0;
     for (long k = 0; k < nsteps && !rc; k++) {
         rc = gs_sim_step(&s);
         const double *pos, *vel;
         gs_sim_view(&s, &pos, &vel);
         double zf = gs_floor_z(&s.m, (double)s.s.step * s.m.dt);
+        if (k % 10 == 0) {
+            lists_checked++;
+            lists_bad += lists_wrong(&s, pos);
+        }
         for (uint32_t i = 0; i < s.s.n; i++) {
             if (!s.wake[i]) continue;
             checked++;
@@ -127,6 +159,10 @@ static void test_certificates(const scene *sc, long nsteps)
             }
         }
     }
+    ok(!rc && lists_bad == 0 && s.pair_refreshes > 0,
+       "%s: pair lists refreshed one grain at a time (%llu times) are what the refs say, and every grain "
+       "is within skin/2 of its ref, at %ld steps (%ld grains wrong)",
+       sc->name, (unsigned long long)s.pair_refreshes, lists_checked, lists_bad);
     double frac = (double)s.c.grain_steps_searched / (double)s.c.grain_steps;
     ok(!rc && missed == 0 && checked > 0,
        "%s: %ld steps, %ld sleeping grain-steps checked by brute force, %ld overlapping (first at step %ld); "

@@ -819,9 +819,9 @@ static void report_end(const run *r, double elapsed)
     double gs = (double)(c->grain_steps ? c->grain_steps : 1);
     gt_warn("grain-steps with a contact: %.4f %%; searched for contacts: %.3f %%",
             100.0 * (double)c->grain_steps_in_contact / gs, 100.0 * (double)c->grain_steps_searched / gs);
-    gt_warn("neighbour lists built %llu times, every %.0f steps on average; %llu scatterer lists rebuilt alone",
+    gt_warn("neighbour lists built %llu times, every %.0f steps on average; rebuilt alone: %llu pair lists, %llu scatterer lists",
             (unsigned long long)r->sim.rebuilds, (double)c->steps / (double)(r->sim.rebuilds ? r->sim.rebuilds : 1),
-            (unsigned long long)r->sim.scat_refreshes);
+            (unsigned long long)r->sim.pair_refreshes, (unsigned long long)r->sim.scat_refreshes);
     if (r->sim.jump)
         gt_warn("free flights in closed form: %llu, %.0f steps long on average", (unsigned long long)c->sleeps,
                 (double)(c->grain_steps - c->grain_steps_searched) / (double)(c->sleeps ? c->sleeps : 1));

@@ -1,0 +1,306 @@
+/* gs_lists.c -- the neighbour lists: for each grain, the grains within
+ * sigma + skin of it and the scatterers within rc + skin_scat, horizontally.
+ *
+ * Pair lists are a function of the saved positions ref alone: j is in i's
+ * list, and i in j's, exactly when |ref_i - ref_j| < sigma + skin (nearest
+ * image).  While every grain stays within skin/2 of its ref, an unlisted
+ * pair is more than sigma apart.  The step integrators reset every ref at
+ * once when some grain strays (a build); the jump integrator resets only the
+ * stray grain's (gs_pair_refresh), so the sleepers go on sleeping and the
+ * cost of keeping lists does not grow with the number of grains.  Each
+ * grain's list is sorted by index, so forces are summed, and lists rebuilt
+ * from a checkpoint's refs, in an order that does not depend on their
+ * history.  A grid of cells as wide as the list range, over the refs, finds
+ * the candidates.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "gs_sim.h"
+#include "gs_step.h"
+
+/* ---- the cell grid over ref ---------------------------------------------- */
+
+static uint32_t ref_cell(const gs_sim *s, uint32_t i)
+{
+    int nc = s->nc;
+    int cx = (int)(gs_wrap(s->ref[2 * i], s->m.L) / s->cell), cy = (int)(gs_wrap(s->ref[2 * i + 1], s->m.L) / s->cell);
+    if (cx >= nc) cx = nc - 1;
+    if (cy >= nc) cy = nc - 1;
+    return (uint32_t)(cy * nc + cx);
+}
+
+static void cell_insert(gs_sim *s, uint32_t i)
+{
+    uint32_t c = ref_cell(s, i), h = s->cell_head[c];
+    s->cell_of[i] = c;
+    s->cell_prev[i] = UINT32_MAX;
+    s->cell_next[i] = h;
+    if (h != UINT32_MAX) s->cell_prev[h] = i;
+    s->cell_head[c] = i;
+}
+
+static void cell_remove(gs_sim *s, uint32_t i)
+{
+    uint32_t p = s->cell_prev[i], x = s->cell_next[i];
+    if (p != UINT32_MAX) s->cell_next[p] = x;
+    else s->cell_head[s->cell_of[i]] = x;
+    if (x != UINT32_MAX) s->cell_prev[x] = p;
+}
+
+/* ---- pair lists ------------------------------------------------------------ */
+
+/* j is listed for i: (i, j) and (j, i) give the same verdict and opposite
+ * offsets, bit for bit (differences and round-half-even are odd). */
+static int near_ref(const gs_sim *s, uint32_t i, uint32_t j, gs_pair_entry *e)
+{
+    const double *x = s->ref;
+    double L = s->m.L, rl = s->m.sigma + s->skin;
+    double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+    double ox = L * gs_round(dx / L), oy = L * gs_round(dy / L);
+    dx -= ox;
+    dy -= oy;
+    if (dx * dx + dy * dy >= rl * rl) return 0;
+    *e = (gs_pair_entry){j, ox, oy};
+    return 1;
+}
+
+/* Insert e into the sorted list of cnt entries (room for one more). */
+static void insert_sorted(gs_pair_entry *list, uint32_t cnt, gs_pair_entry e)
+{
+    uint32_t p = cnt;
+    while (p > 0 && list[p - 1].j > e.j) list[p] = list[p - 1], p--;
+    list[p] = e;
+}
+
+/* Grain i's neighbours from the refs, sorted, into out (room for cap).
+ * Their number, or cap + 1 when they do not fit. */
+static uint32_t collect(const gs_sim *s, uint32_t i, gs_pair_entry *out, uint32_t cap)
+{
+    uint32_t cnt = 0, n = s->s.n;
+    gs_pair_entry e;
+    if (!s->nc) {
+        for (uint32_t j = 0; j < n; j++)
+            if (j != i && near_ref(s, i, j, &e)) {
+                if (cnt == cap) return cap + 1;
+                insert_sorted(out, cnt++, e);
+            }
+        return cnt;
+    }
+    int nc = s->nc;
+    int cx = (int)(s->cell_of[i] % (uint32_t)nc), cy = (int)(s->cell_of[i] / (uint32_t)nc);
+    for (int dy = -1; dy <= 1; dy++)
+        for (int dx = -1; dx <= 1; dx++) {
+            int gx = (cx + dx + nc) % nc, gy = (cy + dy + nc) % nc;
+            for (uint32_t j = s->cell_head[gy * nc + gx]; j != UINT32_MAX; j = s->cell_next[j])
+                if (j != i && near_ref(s, i, j, &e)) {
+                    if (cnt == cap) return cap + 1;
+                    insert_sorted(out, cnt++, e);
+                }
+        }
+    return cnt;
+}
+
+/* Room for cap neighbours a grain (and the refresh's scratch lists). */
+static int alloc_pairs(gs_sim *s, uint32_t cap)
+{
+    size_t n = s->s.n ? s->s.n : 1;
+    gs_pair_entry *nb = malloc(n * cap * sizeof *nb), *scratch = malloc(2 * (size_t)cap * sizeof *scratch);
+    if (!nb || !scratch) {
+        free(nb);
+        free(scratch);
+        return -1;
+    }
+    free(s->nb);
+    free(s->nb_scratch);
+    s->nb = nb;
+    s->nb_scratch = scratch;
+    s->nb_cap = cap;
+    return 0;
+}
+
+/* Every pair list from the refs, growing the storage until they fit. */
+static int build_pairs(gs_sim *s)
+{
+    uint32_t n = s->s.n;
+    if (s->nc) {
+        for (int c = 0; c < s->nc * s->nc; c++) s->cell_head[c] = UINT32_MAX;
+        for (uint32_t i = 0; i < n; i++) cell_insert(s, i);
+    }
+    /* small to begin with (most grains of a gas have one or two): the
+     * dense scene of tests/physics_jump.c then outgrows it in a refresh */
+    if (!s->nb_cap && alloc_pairs(s, 4)) return -1;
+    for (;;) {
+        uint32_t i = 0;
+        for (; i < n; i++) {
+            uint32_t cnt = collect(s, i, s->nb + (size_t)i * s->nb_cap, s->nb_cap);
+            if (cnt > s->nb_cap) break;
+            s->nb_count[i] = cnt;
+        }
+        if (i == n) return 0;
+        if (s->nb_cap > UINT32_MAX / 4 || alloc_pairs(s, 2 * s->nb_cap)) return -1;
+    }
+}
+
+static void remove_entry(gs_sim *s, uint32_t j, uint32_t i)
+{
+    gs_pair_entry *list = s->nb + (size_t)j * s->nb_cap;
+    uint32_t cnt = s->nb_count[j], p = 0;
+    while (p < cnt && list[p].j != i) p++;
+    if (p == cnt) return;
+    memmove(list + p, list + p + 1, (cnt - p - 1) * sizeof *list);
+    s->nb_count[j] = cnt - 1;
+}
+
+int gs_pair_refresh(gs_sim *s, uint32_t i)
+{
+    uint32_t cap = s->nb_cap, n_old = s->nb_count[i];
+    gs_pair_entry *old = s->nb_scratch, *now = s->nb_scratch + cap;
+    memcpy(old, s->nb + (size_t)i * cap, n_old * sizeof *old);
+    s->ref[2 * i] = s->s.pos[3 * i];
+    s->ref[2 * i + 1] = s->s.pos[3 * i + 1];
+    if (s->nc) {
+        cell_remove(s, i);
+        cell_insert(s, i);
+    }
+    uint32_t n_now = collect(s, i, now, cap);
+    /* the new neighbours: in now and not in old (both sorted) */
+    uint32_t nadd = 0, fits = n_now <= cap;
+    for (uint32_t a = 0, b = 0; fits && a < n_now; a++) {
+        while (b < n_old && old[b].j < now[a].j) b++;
+        if (b < n_old && old[b].j == now[a].j) continue;
+        if (s->nb_count[now[a].j] == cap) fits = 0;
+        else s->nb_added[nadd++] = now[a].j;
+    }
+    s->pair_refreshes++;
+    if (!fits) { /* a list would overflow: all of them again, with room */
+        if (build_pairs(s)) return -1;
+        const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
+        nadd = 0;
+        for (uint32_t a = 0, b = 0; a < s->nb_count[i]; a++) {
+            while (b < n_old && old[b].j < list[a].j) b++;
+            if (!(b < n_old && old[b].j == list[a].j)) s->nb_added[nadd++] = list[a].j;
+        }
+        return (int)nadd;
+    }
+    for (uint32_t b = 0; b < n_old; b++) remove_entry(s, old[b].j, i);
+    for (uint32_t a = 0; a < n_now; a++) {
+        uint32_t j = now[a].j;
+        insert_sorted(s->nb + (size_t)j * cap, s->nb_count[j]++, (gs_pair_entry){i, -now[a].ox, -now[a].oy});
+    }
+    memcpy(s->nb + (size_t)i * cap, now, n_now * sizeof *now);
+    s->nb_count[i] = n_now;
+    return (int)nadd;
+}
+
+/* ---- scatterer lists -------------------------------------------------------- */
+
+/* Scatterers within rc + skin_scat of grain i's sref, horizontally.
+ * 1: list full. */
+static int build_scat_one(gs_sim *s, uint32_t i)
+{
+    const gs_model *m = &s->m;
+    double L = m->L, rl = m->rc_scat + s->skin_scat;
+    double xi = s->sref[2 * i], yi = s->sref[2 * i + 1];
+    double xw = gs_wrap(xi, L), yw = gs_wrap(yi, L);
+    int ns = s->ns;
+    int cx = (int)(xw / s->scell), cy = (int)(yw / s->scell);
+    if (cx >= ns) cx = ns - 1;
+    if (cy >= ns) cy = ns - 1;
+    int span = ns >= 3 ? 1 : 0;
+    gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
+    uint32_t cnt = 0;
+    for (int dy = -span; dy <= span; dy++)
+        for (int dx = -span; dx <= span; dx++) {
+            int gx = (cx + dx + ns) % ns, gy = (cy + dy + ns) % ns;
+            size_t g = (size_t)gy * ns + gx;
+            for (uint32_t q = s->sgrid_start[g]; q < s->sgrid_start[g + 1]; q++) {
+                uint32_t k = s->sgrid_index[q];
+                /* the image nearest the grain, computed from (k, image) alone
+                 * so that every build gives the same bits */
+                double X = s->sgrid_xy[2 * (size_t)q], Y = s->sgrid_xy[2 * (size_t)q + 1];
+                X += L * gs_round((xi - X) / L);
+                Y += L * gs_round((yi - Y) / L);
+                double ddx = xi - X, ddy = yi - Y;
+                if (ddx * ddx + ddy * ddy >= rl * rl) continue;
+                if (cnt == s->scat_cap) return 1;
+                list[cnt++] = (gs_scat_entry){k, X, Y};
+            }
+        }
+    /* by index, so that forces are summed in a fixed order (insertion:
+     * lists are short) */
+    for (uint32_t q = 1; q < cnt; q++) {
+        gs_scat_entry e = list[q];
+        uint32_t p = q;
+        while (p > 0 && list[p - 1].k > e.k) list[p] = list[p - 1], p--;
+        list[p] = e;
+    }
+    s->scat_count[i] = cnt;
+    return 0;
+}
+
+/* Every scatterer list, from sref, growing the storage until they fit. */
+static int build_scat_all(gs_sim *s)
+{
+    uint32_t n = s->s.n;
+    if (!s->s.nsub) return 0;
+    for (;;) {
+        if (!s->scat_cap) {
+            s->scat_cap = 16;
+            s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
+            if (!s->scat) return -1;
+        }
+        int full = 0;
+        for (uint32_t i = 0; i < n && !full; i++) full = build_scat_one(s, i);
+        if (!full) return 0;
+        /* storage that can overflow grows and retries */
+        s->scat_cap *= 2;
+        free(s->scat);
+        s->scat = malloc((size_t)n * s->scat_cap * sizeof *s->scat + 1);
+        if (!s->scat) return -1;
+    }
+}
+
+int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n)
+{
+    if (!s->s.nsub) return 0;
+    double lim = 0.25 * s->skin_scat * s->skin_scat;
+    for (uint32_t q = 0; q < n; q++) {
+        uint32_t i = list[q];
+        if (gs_moved2(s, s->sref, i) <= lim) continue;
+        s->sref[2 * i] = s->s.pos[3 * i];
+        s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
+        if (build_scat_one(s, i) && build_scat_all(s)) return -1;
+        s->scat_refreshes++;
+    }
+    return 0;
+}
+
+/* ---- building, and knowing when -------------------------------------------- */
+
+int gs_sim_restore_lists(gs_sim *s)
+{
+    return build_pairs(s) || build_scat_all(s) ? -1 : 0;
+}
+
+int gs_sim_build_lists(gs_sim *s)
+{
+    uint32_t n = s->s.n;
+    for (uint32_t i = 0; i < n; i++) {
+        s->ref[2 * i] = s->sref[2 * i] = s->s.pos[3 * i];
+        s->ref[2 * i + 1] = s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
+    }
+    if (gs_sim_restore_lists(s)) return -1;
+    /* new lists: every certificate was made against the old ones */
+    memset(s->next_search, 0, n * sizeof(uint64_t));
+    s->rebuilds++;
+    return 0;
+}
+
+int gs_lists_stale(const gs_sim *s)
+{
+    double lim = 0.25 * s->skin * s->skin;
+    for (uint32_t i = 0; i < s->s.n; i++)
+        if (gs_moved2(s, s->ref, i) > lim) return 1;
+    return 0;
+}
