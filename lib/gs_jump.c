@@ -111,21 +111,16 @@ static void wake_moved(gs_sim *s, uint32_t i)
     gs_predict_one(s, i);
 }
 
-/* New pair lists for the awake grains that strayed skin/2 from their refs
- * (sleepers never do); the sleepers they gain as neighbours wake.  Those
- * woken are appended to the awake list, and have not strayed.  The lists
- * and the set woken depend only on the refs, not on the order.  0, or -1
- * out of memory. */
-static int refresh_strays(gs_sim *s)
+/* A new pair list for awake grain i, which strayed skin/2 from its ref
+ * (sleepers never do); the sleepers it gains as neighbours wake, appended to
+ * the awake list.  The lists and the set woken depend only on the refs, not
+ * on the order of the strays.  0, or -1 out of memory. */
+static int refresh_stray(gs_sim *s, uint32_t i)
 {
-    for (uint32_t q = 0; q < s->nact; q++) {
-        uint32_t i = s->act[q];
-        if (!gs_pair_stale(s, i)) continue;
-        int added = gs_pair_refresh(s, i);
-        if (added < 0) return -1;
-        for (int a = 0; a < added; a++)
-            if (s->wake[s->nb_added[a]]) wake_moved(s, s->nb_added[a]);
-    }
+    int added = gs_pair_refresh(s, i);
+    if (added < 0) return -1;
+    for (int a = 0; a < added; a++)
+        if (s->wake[s->nb_added[a]]) wake_moved(s, s->nb_added[a]);
     return 0;
 }
 
@@ -258,14 +253,30 @@ static void certify(gs_sim *s, double zf, double vzf)
     s->nact = na;
 }
 
-/* Correct (MODEL.md "Integration") the awake grains; clear the touched
- * grains' forces for the next step. */
+/* Correct (MODEL.md "Integration") the awake grains, check them finite
+ * (only a touched one can fail) and clear their forces for the next step
+ * (only the awake can have any: a sleeper touches nothing), in one pass. */
 static void correct_awake(gs_sim *s)
 {
     const gs_model *m = &s->m;
     double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia;
-    for (uint32_t q = 0; q < s->nact; q++) gs_correct_one(s, 3 * (size_t)s->act[q], hdt, im, iI, m->gravity, 1);
-    gs_clear_touched_forces(s);
+    for (uint32_t q = 0; q < s->nact; q++) {
+        uint32_t i = s->act[q];
+        size_t k0 = 3 * (size_t)i;
+        gs_correct_one(s, k0, hdt, im, iI, m->gravity, 1);
+        const double *a = &s->s.acc[k0], *w = &s->s.omega[k0];
+        /* a NaN or an infinity anywhere makes the sum non-finite */
+        if (!isfinite(a[0] + a[1] + a[2] + w[0] + w[1] + w[2]) && !s->fail.code)
+            s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
+        double *f = &s->force[k0], *t = &s->torque[k0];
+        f[0] = f[1] = f[2] = t[0] = t[1] = t[2] = 0;
+    }
+}
+
+static int out_of_memory(gs_sim *s)
+{
+    if (!s->fail.code) s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+    return s->fail.code;
 }
 
 int gs_jump_step(gs_sim *s)
@@ -276,26 +287,31 @@ int gs_jump_step(gs_sim *s)
         heap_remove(s, i);
         wake(s, i, s->s.step);
     }
-    for (uint32_t q = 0; q < s->nact; q++) gs_predict_one(s, s->act[q]);
     s->s.step++;
-    if (refresh_strays(s) || gs_scat_refresh_stale(s, s->act, s->nact)) {
-        s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
-        return s->fail.code;
-    }
     const gs_model *m = &s->m;
     double zf = 0, vzf = 0;
     if (s->nact) gs_floor_motion(m, (double)s->s.step * m->dt, &zf, &vzf);
     gs_touched_reset(s);
-    for (uint32_t q = 0; q < s->nact; q++) gs_walls(s, s->act[q], zf, vzf);
-    if (awake_pairs(s)) {
-        s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
-        return s->fail.code;
+    /* Each awake grain in one pass, while its state is in the cache: move
+     * it, renew its lists if it strayed, search its plates and scatterers
+     * (which touch no other grain).  Sleepers woken by a renewed list are
+     * appended, already moved, and have not strayed. */
+    uint32_t moved = s->nact;
+    double scat_lim = 0.25 * s->skin_scat * s->skin_scat; /* gs_scat_refresh_stale's */
+    for (uint32_t q = 0; q < s->nact; q++) {
+        uint32_t i = s->act[q];
+        if (q < moved) {
+            gs_predict_one(s, i);
+            if (gs_pair_stale(s, i) && refresh_stray(s, i)) return out_of_memory(s);
+        }
+        if (gs_moved2(s, s->sref, i) > scat_lim && gs_scat_refresh_stale(s, &i, 1)) return out_of_memory(s);
+        gs_walls(s, i, zf, vzf);
     }
+    if (awake_pairs(s)) return out_of_memory(s);
     s->c.grain_steps_searched += s->nact;
     s->c.grain_steps_in_contact += s->ntouched;
     s->c.grain_steps += s->s.n;
     correct_awake(s);
-    gs_check_finite(s);
     certify(s, zf, vzf);
     s->c.steps++;
     return s->fail.code;
