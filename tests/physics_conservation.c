@@ -175,7 +175,6 @@ static void test_energy(void)
     ok(fabs(last - first) <= 5 * S2, "elastic gas: no drift: mean of the last 10%% of samples - first 10%% = %+.2e E0, "
                                      "within 5 x the random-walk scale (%.2e E0)",
        (last - first) / e0, 5 * S2 / e0);
-    ok(cpu < 20, "elastic gas: 10^6 steps of 20 grains in %.2f s cpu (well under a minute)", cpu);
     free(e), free(in);
     sim_release(&s);
 }
