@@ -210,23 +210,24 @@ static int build_scat_one(gs_sim *s, uint32_t i)
     int span = ns >= 3 ? 1 : 0;
     gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
     uint32_t cnt = 0;
-    for (int dy = -span; dy <= span; dy++)
-        for (int dx = -span; dx <= span; dx++) {
-            int gx = (cx + dx + ns) % ns, gy = (cy + dy + ns) % ns;
-            size_t g = (size_t)gy * ns + gx;
-            for (uint32_t q = s->sgrid_start[g]; q < s->sgrid_start[g + 1]; q++) {
-                uint32_t k = s->sgrid_index[q];
+    for (int dy = -span; dy <= span; dy++) {
+        size_t row = (size_t)((cy + dy + ns) % ns) * ns;
+        /* the cells of a row are one run in the grid unless it wraps */
+        int wraps = cx - span < 0 || cx + span >= ns;
+        for (int dx = -span; dx <= span; dx += wraps ? 1 : 2 * span + 1) {
+            size_t g0 = row + (size_t)((cx + dx + ns) % ns), g1 = wraps ? g0 + 1 : g0 + 2 * span + 1;
+            for (uint32_t q = s->sgrid_start[g0]; q < s->sgrid_start[g1]; q++) {
+                const gs_scat_entry *c = &s->sgrid[q];
                 /* the image nearest the grain, computed from (k, image) alone
                  * so that every build gives the same bits */
-                double X = s->sgrid_xy[2 * (size_t)q], Y = s->sgrid_xy[2 * (size_t)q + 1];
-                X += L * gs_round((xi - X) / L);
-                Y += L * gs_round((yi - Y) / L);
+                double X = c->x + L * gs_round((xi - c->x) / L), Y = c->y + L * gs_round((yi - c->y) / L);
                 double ddx = xi - X, ddy = yi - Y;
                 if (ddx * ddx + ddy * ddy >= rl * rl) continue;
                 if (cnt == s->scat_cap) return 1;
-                list[cnt++] = (gs_scat_entry){k, X, Y};
+                list[cnt++] = (gs_scat_entry){c->k, X, Y};
             }
         }
+    }
     /* by index, so that forces are summed in a fixed order (insertion:
      * lists are short) */
     for (uint32_t q = 1; q < cnt; q++) {

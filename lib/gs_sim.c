@@ -74,8 +74,7 @@ int gs_sim_init(gs_sim *s)
     s->scell = L / s->ns;
     size_t ncell = (size_t)s->ns * s->ns;
     s->sgrid_start = xcalloc(ncell + 1, sizeof(uint32_t), &bad);
-    s->sgrid_index = xcalloc(nsub, sizeof(uint32_t), &bad);
-    s->sgrid_xy = xcalloc(2 * (size_t)nsub, sizeof(double), &bad);
+    s->sgrid = xcalloc(nsub, sizeof *s->sgrid, &bad);
     if (bad) return -1;
     /* counting sort of scatterers by cell (stable: index order within a cell) */
     uint32_t *count = calloc(ncell + 1, sizeof(uint32_t));
@@ -93,9 +92,7 @@ int gs_sim_init(gs_sim *s)
         if (cx >= s->ns) cx = s->ns - 1;
         if (cy >= s->ns) cy = s->ns - 1;
         uint32_t q = count[(size_t)cy * s->ns + cx]++;
-        s->sgrid_index[q] = k;
-        s->sgrid_xy[2 * (size_t)q] = s->s.sub[2 * k];
-        s->sgrid_xy[2 * (size_t)q + 1] = s->s.sub[2 * k + 1];
+        s->sgrid[q] = (gs_scat_entry){k, s->s.sub[2 * k], s->s.sub[2 * k + 1]};
     }
     free(count);
     s->scat_cap = 0;
@@ -138,8 +135,7 @@ void gs_sim_free(gs_sim *s)
     free(s->view_pos);
     free(s->view_vel);
     free(s->sgrid_start);
-    free(s->sgrid_index);
-    free(s->sgrid_xy);
+    free(s->sgrid);
     free(s->cpair_key);
 }
 

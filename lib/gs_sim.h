@@ -133,8 +133,7 @@ typedef struct {
     int ns;
     double scell;
     uint32_t *sgrid_start;        /* ns*ns + 1 */
-    uint32_t *sgrid_index;        /* nsub, sorted by cell */
-    double *sgrid_xy;             /* their centres in that order (read in sequence) */
+    gs_scat_entry *sgrid;         /* nsub: index and centre, sorted by cell (read in sequence) */
 } gs_sim;
 
 /* Allocate work arrays and build the scatterer grid for s->s (n, nsub and
