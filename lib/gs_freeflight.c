@@ -91,7 +91,7 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
             double gh = dc - m->rc_scat - eps, g3 = sqrt(dc * dc + h * h) - m->rc_scat - eps;
             th = gs_hi(vh > 0 ? gh / vh : INFINITY, floor_gap_time(g3, vr, g, ur, G));
             double rc = m->rc_scat;
-            for (uint32_t q = 0; q < s->scat_count[i]; q++) {
+            for (uint32_t q = 0; q < s->g[i].scat_count; q++) {
                 double dx = x[0] - list[q].x, dy = x[1] - list[q].y, dh2 = dx * dx + dy * dy;
                 /* horizontally farther than rc + vh th: cannot beat th */
                 double reach = rc + vh * th;
@@ -134,7 +134,7 @@ double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
     const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
     double t = gs_wall_free_time(s, i, zf, vzf);
     const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
-    for (uint32_t q = 0; q < s->nb_count[i] && t > 0; q++) {
+    for (uint32_t q = 0; q < s->g[i].nb_count && t > 0; q++) {
         uint32_t j = list[q].j;
         double xj[3], vj[3], d[3];
         gs_current(s, j, xj, vj);
@@ -161,7 +161,7 @@ static double energy_free_time(const gs_sim *s, double gap, double speed_i, uint
     double uz = vj[2] - vzf;
     double e2 = vj[0] * vj[0] + vj[1] * vj[1] + uz * uz +
                 m->inertia / m->mass * (wj[0] * wj[0] + wj[1] * wj[1] + wj[2] * wj[2]);
-    if (s->touched[j]) e2 += 2 * s->eel[j] / m->mass;
+    if (s->g[j].touched) e2 += 2 * s->eel[j] / m->mass;
     double aw = m->amplitude * m->w, G = m->gravity + m->amplitude * m->w * m->w;
     return fall_time(gap, 1.05 * sqrt(e2) + aw + speed_i, G + m->gravity);
 }
@@ -178,9 +178,9 @@ double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int
     double tw = gs_wall_free_time(s, i, zf, vzf), tx = tw, te = tw;
     double speed_i = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
-    for (uint32_t q = 0; q < s->nb_count[i] && te > 0; q++) {
+    for (uint32_t q = 0; q < s->g[i].nb_count && te > 0; q++) {
         uint32_t j = list[q].j;
-        if (s->sphere_touched[j]) return *relies = 0, 0.0;
+        if (s->g[j].sphere_touched) return *relies = 0, 0.0;
         double xj[3], vj[3], d[3];
         gs_current(s, j, xj, vj);
         double r = pair_sep(&list[q], x, xj, d), gap = r - s->m.sigma - slack(&s->m);
@@ -188,7 +188,7 @@ double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int
         double t_e = energy_free_time(s, gap, speed_i, j, vj, vzf);
         te = gs_lo(te, t_e);
         /* a touched neighbour changes course: only the energy bound holds */
-        tx = gs_lo(tx, s->touched[j] ? t_e : free_pair_time(gap, d, r, v, vj));
+        tx = gs_lo(tx, s->g[j].touched ? t_e : free_pair_time(gap, d, r, v, vj));
     }
     /* the exact bound holds only while the free neighbours stay free: the
      * certificate then relies on them (a plate or scatterer contact of one
@@ -210,13 +210,13 @@ void gs_freeflight_update(gs_sim *s)
         uint32_t i = s->tlist[t];
         ns[i] = 0;
         const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
-        for (uint32_t q = 0; q < s->nb_count[i]; q++)
+        for (uint32_t q = 0; q < s->g[i].nb_count; q++)
             if (ns[list[q].j] > step + 1) ns[list[q].j] = step + 1;
     }
     /* Grains searched this step and found free get a new certificate: the
      * steps step+1 .. step+k are contact-free, with one step of margin. */
     for (uint32_t i = 0; i < n; i++) {
-        if (ns[i] > step || s->touched[i]) continue;
+        if (ns[i] > step || s->g[i].touched) continue;
         double t = gs_free_time(s, i, zf, vzf);
         double k = gs_floor(t / dt) - 1;
         if (k < 1) continue;

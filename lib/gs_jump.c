@@ -41,7 +41,7 @@ static void heap_set(gs_sim *s, uint32_t p, uint32_t i, uint64_t key)
 {
     s->heap[p] = i;
     s->hkey[p] = key;
-    s->hpos[i] = p;
+    s->g[i].hpos = p;
 }
 
 static void heap_up(gs_sim *s, uint32_t p)
@@ -74,19 +74,19 @@ static void heap_down(gs_sim *s, uint32_t p)
 
 static void heap_push(gs_sim *s, uint32_t i)
 {
-    heap_set(s, s->nheap, i, s->wake[i]);
+    heap_set(s, s->nheap, i, s->g[i].wake);
     heap_up(s, s->nheap++);
 }
 
 static void heap_remove(gs_sim *s, uint32_t i)
 {
-    uint32_t p = s->hpos[i], last = --s->nheap;
-    s->hpos[i] = UINT32_MAX;
+    uint32_t p = s->g[i].hpos, last = --s->nheap;
+    s->g[i].hpos = UINT32_MAX;
     if (p == last) return;
     heap_set(s, p, s->heap[last], s->hkey[last]);
     uint32_t e = s->heap[p];
     heap_down(s, p);
-    heap_up(s, s->hpos[e]);
+    heap_up(s, s->g[e].hpos);
 }
 
 /* ---- sleeping and waking -------------------------------------------------- */
@@ -98,7 +98,7 @@ static void wake(gs_sim *s, uint32_t i, uint64_t step)
     gs_flight(s, i, step, x, v);
     memcpy(&s->s.pos[3 * (size_t)i], x, sizeof x);
     memcpy(&s->s.vel[3 * (size_t)i], v, sizeof v);
-    s->wake[i] = 0;
+    s->g[i].wake = 0;
     s->act[s->nact++] = i;
 }
 
@@ -120,7 +120,7 @@ static int refresh_stray(gs_sim *s, uint32_t i)
     int added = gs_pair_refresh(s, i);
     if (added < 0) return -1;
     for (int a = 0; a < added; a++)
-        if (s->wake[s->nb_added[a]]) wake_moved(s, s->nb_added[a]);
+        if (s->g[s->nb_added[a]].wake) wake_moved(s, s->nb_added[a]);
     return 0;
 }
 
@@ -142,10 +142,10 @@ static int awake_pairs(gs_sim *s)
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
         const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
-        for (uint32_t p = 0; p < s->nb_count[i]; p++) {
+        for (uint32_t p = 0; p < s->g[i].nb_count; p++) {
             const gs_pair_entry *e = &list[p];
             uint32_t j = e->j;
-            if (j < i || s->wake[j]) continue; /* each pair once; a sleeper touches nothing */
+            if (j < i || s->g[j].wake) continue; /* each pair once; a sleeper touches nothing */
             double d0 = x[3 * i] - x[3 * j] - e->ox, d1 = x[3 * i + 1] - x[3 * j + 1] - e->oy;
             double d2 = x[3 * i + 2] - x[3 * j + 2];
             if (d0 * d0 + d1 * d1 + d2 * d2 >= sg2) continue;
@@ -173,7 +173,7 @@ static int awake_pairs(gs_sim *s)
 static double skin_time(const gs_sim *s, uint32_t i)
 {
     const double *x = &s->s.pos[3 * (size_t)i], *v = &s->s.vel[3 * (size_t)i];
-    double px = x[0] - s->ref[2 * i], py = x[1] - s->ref[2 * i + 1];
+    double px = x[0] - s->g[i].ref[0], py = x[1] - s->g[i].ref[1];
     double r = 0.5 * s->skin * (1 - 1e-9);
     double vv = v[0] * v[0] + v[1] * v[1], pv = px * v[0] + py * v[1], c = px * px + py * py - r * r;
     if (c >= 0) return 0;
@@ -187,22 +187,21 @@ static void certify(gs_sim *s, double zf, double vzf)
 {
     uint64_t step = s->s.step;
     double dt = s->m.dt;
-    unsigned char *keep = s->mark;
-    uint32_t woken = s->nact; /* those woken below are appended from here */
+        uint32_t woken = s->nact; /* those woken below are appended from here */
     for (uint32_t t = 0; t < s->ntouched; t++) {
         uint32_t i = s->tlist[t];
-        keep[i] = 1;
+        s->g[i].mark = 1;
         /* a grain-grain contact breaks every bound on where i goes; any
          * contact breaks the free flight some certificates count on */
-        int sph = s->sphere_touched[i];
+        int sph = s->g[i].sphere_touched;
         const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
-        for (uint32_t q = 0; q < s->nb_count[i]; q++) {
+        for (uint32_t q = 0; q < s->g[i].nb_count; q++) {
             uint32_t j = list[q].j;
-            if (s->wake[j] && (sph || s->relies[j])) {
+            if (s->g[j].wake && (sph || s->g[j].relies)) {
                 heap_remove(s, j);
                 wake(s, j, step);
             }
-            if (sph) keep[j] = 1;
+            if (sph) s->g[j].mark = 1;
         }
     }
     /* a grain about to be certified that has come skin/4 from where its
@@ -213,7 +212,7 @@ static void certify(gs_sim *s, double zf, double vzf)
     double lim = 0.0625 * s->skin * s->skin;
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
-        if (keep[i] || gs_moved2(s, s->ref, i) <= lim) continue;
+        if (s->g[i].mark || gs_moved2(s, i, s->g[i].ref) <= lim) continue;
         int added = gs_pair_refresh(s, i);
         if (added < 0) {
             if (!s->fail.code) s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
@@ -221,7 +220,7 @@ static void certify(gs_sim *s, double zf, double vzf)
         }
         for (int a = 0; a < added; a++) {
             uint32_t j = s->nb_added[a];
-            if (!s->wake[j]) continue;
+            if (!s->g[j].wake) continue;
             heap_remove(s, j);
             wake(s, j, step);
         }
@@ -233,23 +232,23 @@ static void certify(gs_sim *s, double zf, double vzf)
     uint32_t na = 0;
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
-        if (!keep[i]) {
+        if (!s->g[i].mark) {
             int relies;
             double t = gs_lo(gs_jump_free_time(s, i, zf, vzf, &relies), skin_time(s, i));
             double k = gs_floor(t / dt) - 1;
             if (k >= 1) {
                 if (k > 1e12) k = 1e12;
                 s->c.sleeps++;
-                s->anchor[i] = step;
-                s->relies[i] = (unsigned char)relies;
-                s->wake[i] = step + (uint64_t)k + 1; /* steps step+1 .. step+k are free */
+                s->g[i].anchor = step;
+                s->g[i].relies = (unsigned char)relies;
+                s->g[i].wake = step + (uint64_t)k + 1; /* steps step+1 .. step+k are free */
                 heap_push(s, i);
                 continue;
             }
         }
         s->act[na++] = i;
     }
-    for (uint32_t q = 0; q < na; q++) keep[s->act[q]] = 0;
+    for (uint32_t q = 0; q < na; q++) s->g[s->act[q]].mark = 0;
     s->nact = na;
 }
 
@@ -304,7 +303,7 @@ int gs_jump_step(gs_sim *s)
             gs_predict_one(s, i);
             if (gs_pair_stale(s, i) && refresh_stray(s, i)) return out_of_memory(s);
         }
-        if (gs_moved2(s, s->sref, i) > scat_lim && gs_scat_refresh_stale(s, &i, 1)) return out_of_memory(s);
+        if (gs_moved2(s, i, s->g[i].sref) > scat_lim && gs_scat_refresh_stale(s, &i, 1)) return out_of_memory(s);
         gs_walls(s, i, zf, vzf);
     }
     if (awake_pairs(s)) return out_of_memory(s);
@@ -321,8 +320,8 @@ void gs_jump_restore(gs_sim *s)
 {
     s->nheap = s->nact = 0;
     for (uint32_t i = 0; i < s->s.n; i++) {
-        s->hpos[i] = UINT32_MAX;
-        if (s->wake[i]) heap_push(s, i);
+        s->g[i].hpos = UINT32_MAX;
+        if (s->g[i].wake) heap_push(s, i);
         else s->act[s->nact++] = i;
     }
 }

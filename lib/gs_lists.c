@@ -24,7 +24,7 @@
 static uint32_t ref_cell(const gs_sim *s, uint32_t i)
 {
     int nc = s->nc;
-    int cx = (int)(gs_wrap(s->ref[2 * i], s->m.L) / s->cell), cy = (int)(gs_wrap(s->ref[2 * i + 1], s->m.L) / s->cell);
+    int cx = (int)(gs_wrap(s->g[i].ref[0], s->m.L) / s->cell), cy = (int)(gs_wrap(s->g[i].ref[1], s->m.L) / s->cell);
     if (cx >= nc) cx = nc - 1;
     if (cy >= nc) cy = nc - 1;
     return (uint32_t)(cy * nc + cx);
@@ -54,9 +54,9 @@ static void cell_remove(gs_sim *s, uint32_t i)
  * offsets, bit for bit (differences and round-half-even are odd). */
 static int near_ref(const gs_sim *s, uint32_t i, uint32_t j, gs_pair_entry *e)
 {
-    const double *x = s->ref;
+    const double *a = s->g[i].ref, *b = s->g[j].ref;
     double L = s->m.L, rl = s->m.sigma + s->skin;
-    double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1];
+    double dx = a[0] - b[0], dy = a[1] - b[1];
     double ox = L * gs_round(dx / L), oy = L * gs_round(dy / L);
     dx -= ox;
     dy -= oy;
@@ -135,7 +135,7 @@ static int build_pairs(gs_sim *s)
         for (; i < n; i++) {
             uint32_t cnt = collect(s, i, s->nb + (size_t)i * s->nb_cap, s->nb_cap);
             if (cnt > s->nb_cap) break;
-            s->nb_count[i] = cnt;
+            s->g[i].nb_count = cnt;
         }
         if (i == n) return 0;
         if (s->nb_cap > UINT32_MAX / 4 || alloc_pairs(s, 2 * s->nb_cap)) return -1;
@@ -145,20 +145,20 @@ static int build_pairs(gs_sim *s)
 static void remove_entry(gs_sim *s, uint32_t j, uint32_t i)
 {
     gs_pair_entry *list = s->nb + (size_t)j * s->nb_cap;
-    uint32_t cnt = s->nb_count[j], p = 0;
+    uint32_t cnt = s->g[j].nb_count, p = 0;
     while (p < cnt && list[p].j != i) p++;
     if (p == cnt) return;
     memmove(list + p, list + p + 1, (cnt - p - 1) * sizeof *list);
-    s->nb_count[j] = cnt - 1;
+    s->g[j].nb_count = cnt - 1;
 }
 
 int gs_pair_refresh(gs_sim *s, uint32_t i)
 {
-    uint32_t cap = s->nb_cap, n_old = s->nb_count[i];
+    uint32_t cap = s->nb_cap, n_old = s->g[i].nb_count;
     gs_pair_entry *old = s->nb_scratch, *now = s->nb_scratch + cap;
     memcpy(old, s->nb + (size_t)i * cap, n_old * sizeof *old);
-    s->ref[2 * i] = s->s.pos[3 * i];
-    s->ref[2 * i + 1] = s->s.pos[3 * i + 1];
+    s->g[i].ref[0] = s->s.pos[3 * i];
+    s->g[i].ref[1] = s->s.pos[3 * i + 1];
     if (s->nc) {
         cell_remove(s, i);
         cell_insert(s, i);
@@ -169,7 +169,7 @@ int gs_pair_refresh(gs_sim *s, uint32_t i)
     for (uint32_t a = 0, b = 0; fits && a < n_now; a++) {
         while (b < n_old && old[b].j < now[a].j) b++;
         if (b < n_old && old[b].j == now[a].j) continue;
-        if (s->nb_count[now[a].j] == cap) fits = 0;
+        if (s->g[now[a].j].nb_count == cap) fits = 0;
         else s->nb_added[nadd++] = now[a].j;
     }
     s->pair_refreshes++;
@@ -177,7 +177,7 @@ int gs_pair_refresh(gs_sim *s, uint32_t i)
         if (build_pairs(s)) return -1;
         const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
         nadd = 0;
-        for (uint32_t a = 0, b = 0; a < s->nb_count[i]; a++) {
+        for (uint32_t a = 0, b = 0; a < s->g[i].nb_count; a++) {
             while (b < n_old && old[b].j < list[a].j) b++;
             if (!(b < n_old && old[b].j == list[a].j)) s->nb_added[nadd++] = list[a].j;
         }
@@ -186,10 +186,10 @@ int gs_pair_refresh(gs_sim *s, uint32_t i)
     for (uint32_t b = 0; b < n_old; b++) remove_entry(s, old[b].j, i);
     for (uint32_t a = 0; a < n_now; a++) {
         uint32_t j = now[a].j;
-        insert_sorted(s->nb + (size_t)j * cap, s->nb_count[j]++, (gs_pair_entry){i, -now[a].ox, -now[a].oy});
+        insert_sorted(s->nb + (size_t)j * cap, s->g[j].nb_count++, (gs_pair_entry){i, -now[a].ox, -now[a].oy});
     }
     memcpy(s->nb + (size_t)i * cap, now, n_now * sizeof *now);
-    s->nb_count[i] = n_now;
+    s->g[i].nb_count = n_now;
     return (int)nadd;
 }
 
@@ -201,7 +201,7 @@ static int build_scat_one(gs_sim *s, uint32_t i)
 {
     const gs_model *m = &s->m;
     double L = m->L, rl = m->rc_scat + s->skin_scat;
-    double xi = s->sref[2 * i], yi = s->sref[2 * i + 1];
+    double xi = s->g[i].sref[0], yi = s->g[i].sref[1];
     double xw = gs_wrap(xi, L), yw = gs_wrap(yi, L);
     int ns = s->ns;
     int cx = (int)(xw / s->scell), cy = (int)(yw / s->scell);
@@ -236,7 +236,7 @@ static int build_scat_one(gs_sim *s, uint32_t i)
         while (p > 0 && list[p - 1].k > e.k) list[p] = list[p - 1], p--;
         list[p] = e;
     }
-    s->scat_count[i] = cnt;
+    s->g[i].scat_count = cnt;
     return 0;
 }
 
@@ -268,9 +268,9 @@ int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n)
     double lim = 0.25 * s->skin_scat * s->skin_scat;
     for (uint32_t q = 0; q < n; q++) {
         uint32_t i = list[q];
-        if (gs_moved2(s, s->sref, i) <= lim) continue;
-        s->sref[2 * i] = s->s.pos[3 * i];
-        s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
+        if (gs_moved2(s, i, s->g[i].sref) <= lim) continue;
+        s->g[i].sref[0] = s->s.pos[3 * i];
+        s->g[i].sref[1] = s->s.pos[3 * i + 1];
         if (build_scat_one(s, i) && build_scat_all(s)) return -1;
         s->scat_refreshes++;
     }
@@ -288,8 +288,8 @@ int gs_sim_build_lists(gs_sim *s)
 {
     uint32_t n = s->s.n;
     for (uint32_t i = 0; i < n; i++) {
-        s->ref[2 * i] = s->sref[2 * i] = s->s.pos[3 * i];
-        s->ref[2 * i + 1] = s->sref[2 * i + 1] = s->s.pos[3 * i + 1];
+        s->g[i].ref[0] = s->g[i].sref[0] = s->s.pos[3 * i];
+        s->g[i].ref[1] = s->g[i].sref[1] = s->s.pos[3 * i + 1];
     }
     if (gs_sim_restore_lists(s)) return -1;
     /* new lists: every certificate was made against the old ones */
@@ -302,6 +302,6 @@ int gs_lists_stale(const gs_sim *s)
 {
     double lim = 0.25 * s->skin * s->skin;
     for (uint32_t i = 0; i < s->s.n; i++)
-        if (gs_moved2(s, s->ref, i) > lim) return 1;
+        if (gs_moved2(s, i, s->g[i].ref) > lim) return 1;
     return 0;
 }

@@ -35,14 +35,12 @@ int gs_sim_init(gs_sim *s)
     s->torque = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->vstar = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->wstar = xcalloc(3 * (size_t)n, sizeof(double), &bad);
-    s->touched = xcalloc(n, 1, &bad);
-    s->sphere_touched = xcalloc(n, 1, &bad);
+    /* one record a cache line (gs_sim.h) */
+    _Static_assert(sizeof(gs_grain) == 64, "gs_grain is one cache line");
+    s->g = aligned_alloc(64, (n ? n : 1) * sizeof *s->g);
+    if (s->g) memset(s->g, 0, (n ? n : 1) * sizeof *s->g);
+    else bad = 1;
     s->eel = xcalloc(n, sizeof(double), &bad);
-    s->relies = xcalloc(n, 1, &bad);
-    s->ref = xcalloc(2 * (size_t)n, sizeof(double), &bad);
-    s->sref = xcalloc(2 * (size_t)n, sizeof(double), &bad);
-    s->nb_count = xcalloc(n, sizeof(uint32_t), &bad);
-    s->scat_count = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_prev = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_of = xcalloc(n, sizeof(uint32_t), &bad);
@@ -51,12 +49,8 @@ int gs_sim_init(gs_sim *s)
     s->tlist = xcalloc(n, sizeof(uint32_t), &bad);
     s->prev_tlist = xcalloc(n, sizeof(uint32_t), &bad);
     s->busy = xcalloc(n, sizeof(uint32_t), &bad);
-    s->mark = xcalloc(n, 1, &bad);
-    s->anchor = xcalloc(n, sizeof(uint64_t), &bad);
-    s->wake = xcalloc(n, sizeof(uint64_t), &bad);
     s->act = xcalloc(n, sizeof(uint32_t), &bad);
     s->heap = xcalloc(n, sizeof(uint32_t), &bad);
-    s->hpos = xcalloc(n, sizeof(uint32_t), &bad);
     s->hkey = xcalloc(n, sizeof(uint64_t), &bad);
     s->view_pos = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->view_vel = xcalloc(3 * (size_t)n, sizeof(double), &bad);
@@ -105,17 +99,11 @@ void gs_sim_free(gs_sim *s)
     free(s->torque);
     free(s->vstar);
     free(s->wstar);
-    free(s->touched);
-    free(s->sphere_touched);
+    free(s->g);
     free(s->eel);
-    free(s->relies);
-    free(s->ref);
-    free(s->sref);
-    free(s->nb_count);
     free(s->nb);
     free(s->nb_scratch);
     free(s->nb_added);
-    free(s->scat_count);
     free(s->scat);
     free(s->cell_head);
     free(s->cell_next);
@@ -125,12 +113,8 @@ void gs_sim_free(gs_sim *s)
     free(s->tlist);
     free(s->prev_tlist);
     free(s->busy);
-    free(s->mark);
-    free(s->anchor);
-    free(s->wake);
     free(s->act);
     free(s->heap);
-    free(s->hpos);
     free(s->hkey);
     free(s->view_pos);
     free(s->view_vel);
@@ -144,10 +128,10 @@ static int note(gs_sim *s, int type, double xi, uint32_t i, uint32_t j)
 {
     s->c.contacts[type]++;
     if (xi > s->c.max_overlap[type]) s->c.max_overlap[type] = xi;
-    if (!s->touched[i]) s->touched[i] = 1, s->eel[i] = 0, s->tlist[s->ntouched++] = i;
-    if (type == GS_SPHERE && !s->touched[j]) s->touched[j] = 1, s->eel[j] = 0, s->tlist[s->ntouched++] = j;
+    if (!s->g[i].touched) s->g[i].touched = 1, s->eel[i] = 0, s->tlist[s->ntouched++] = i;
+    if (type == GS_SPHERE && !s->g[j].touched) s->g[j].touched = 1, s->eel[j] = 0, s->tlist[s->ntouched++] = j;
     if (s->jump) { /* what the jump integrator's energy bound needs (gs_freeflight.c) */
-        if (type == GS_SPHERE) s->sphere_touched[i] = s->sphere_touched[j] = 1;
+        if (type == GS_SPHERE) s->g[i].sphere_touched = s->g[j].sphere_touched = 1;
         else s->eel[i] += 0.5 * s->m.kappa[type] * xi * xi;
     }
     if (xi > s->max_overlap_frac * s->m.sigma && !s->fail.code) {
@@ -195,7 +179,7 @@ static void grain_pairs(gs_sim *s)
     for (uint32_t i = 0; i < s->s.n; i++) {
         if (ns[i] > step) continue;
         const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
-        for (uint32_t q = 0; q < s->nb_count[i]; q++) /* each pair once, from its lower index */
+        for (uint32_t q = 0; q < s->g[i].nb_count; q++) /* each pair once, from its lower index */
             if (list[q].j > i && ns[list[q].j] <= step) gs_pair(s, i, &list[q]);
     }
 }
@@ -226,7 +210,7 @@ void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
     /* scatterers: a grain this low may touch those of its list */
     double rc2 = m->rc_scat * m->rc_scat;
     const gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
-    for (uint32_t q = 0; q < s->scat_count[i]; q++) {
+    for (uint32_t q = 0; q < s->g[i].scat_count; q++) {
         double d[3] = {x[0] - list[q].x, x[1] - list[q].y, h};
         double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         if (r2 >= rc2) continue;
@@ -243,7 +227,7 @@ void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
  * cleared those); the touched flags are cleared by the list. */
 void gs_touched_reset(gs_sim *s)
 {
-    for (uint32_t q = 0; q < s->ntouched; q++) s->touched[s->tlist[q]] = s->sphere_touched[s->tlist[q]] = 0;
+    for (uint32_t q = 0; q < s->ntouched; q++) s->g[s->tlist[q]].touched = s->g[s->tlist[q]].sphere_touched = 0;
     memcpy(s->prev_tlist, s->tlist, s->ntouched * sizeof(uint32_t));
     s->nprev = s->ntouched;
     s->ntouched = 0;
@@ -269,10 +253,10 @@ static void forces(gs_sim *s, double t)
     s->c.grain_steps += n;
     /* busy: touched now or at the previous step */
     s->nbusy = 0;
-    for (uint32_t q = 0; q < s->ntouched; q++) s->mark[s->busy[s->nbusy++] = s->tlist[q]] = 1;
+    for (uint32_t q = 0; q < s->ntouched; q++) s->g[s->busy[s->nbusy++] = s->tlist[q]].mark = 1;
     for (uint32_t q = 0; q < s->nprev; q++)
-        if (!s->mark[s->prev_tlist[q]]) s->mark[s->busy[s->nbusy++] = s->prev_tlist[q]] = 1;
-    for (uint32_t q = 0; q < s->nbusy; q++) s->mark[s->busy[q]] = 0;
+        if (!s->g[s->prev_tlist[q]].mark) s->g[s->busy[s->nbusy++] = s->prev_tlist[q]].mark = 1;
+    for (uint32_t q = 0; q < s->nbusy; q++) s->g[s->busy[q]].mark = 0;
 }
 
 int gs_sim_prime(gs_sim *s)
@@ -294,7 +278,7 @@ int gs_sim_prime(gs_sim *s)
     memset(s->torque, 0, 3 * (size_t)n * sizeof(double));
     s->all_busy = 1;
     if (s->jump) { /* everyone awake */
-        memset(s->wake, 0, n * sizeof(uint64_t));
+        for (uint32_t i = 0; i < n; i++) s->g[i].wake = 0;
         gs_jump_restore(s);
     }
     s->c.grain_steps_in_contact = s->c.grain_steps = s->c.grain_steps_searched = 0;

@@ -67,6 +67,20 @@ typedef struct {
 #define GS_SKIN_JUMP 0.2
 #define GS_SKIN_SCAT_JUMP 0.03
 
+/* What the lists and the jump integrator keep of each grain, side by side
+ * in one cache line: an awake grain reads most of it every step. */
+typedef struct {
+    double ref[2];               /* horizontal position where its pair list was made */
+    double sref[2];              /* ... and its scatterer list */
+    uint64_t wake, anchor;       /* jump: asleep until step wake (0: awake), in free flight from anchor */
+    uint32_t hpos;               /* jump: its place in the heap, UINT32_MAX if none */
+    uint32_t scat_count, nb_count; /* the lengths of its lists */
+    unsigned char touched;       /* this step */
+    unsigned char sphere_touched; /* ... by another grain */
+    unsigned char relies;        /* jump: its certificate assumed its free neighbours stay free */
+    unsigned char mark;          /* scratch for one pass */
+} gs_grain;
+
 typedef struct {
     gs_model m;
     gs_state s;
@@ -77,8 +91,7 @@ typedef struct {
     double skin_scat;        /* scatterer lists, cm; 0 means the default */
     /* work arrays */
     double *force, *torque, *vstar, *wstar; /* 3 n */
-    unsigned char *touched;                 /* per grain, this step */
-    unsigned char *sphere_touched;          /* ... by another grain */
+    gs_grain *g;                            /* n */
     double *eel;                            /* elastic energy of a touched grain's plate and scatterer contacts */
     /* Grains whose accelerations may differ from free flight's (0, 0, -g) and
      * zero spin acceleration: touched this step or the one before.  Every
@@ -87,19 +100,14 @@ typedef struct {
     uint32_t *tlist, ntouched;              /* touched this step */
     uint32_t *busy, nbusy;                  /* touched this step or the previous */
     uint32_t *prev_tlist, nprev;
-    unsigned char *mark;
     int all_busy;                           /* the next step treats every grain as busy */
     /* neighbour lists */
-    double *ref;                  /* 2 n: horizontal positions at the last build */
-    double *sref;                 /* 2 n: the same for each grain's scatterer list */
     uint64_t scat_refreshes;      /* scatterer lists rebuilt one by one */
-    uint32_t *nb_count;           /* n: each grain's neighbours (gs_lists.c) */
-    gs_pair_entry *nb;            /* n * nb_cap, each grain's sorted by j */
+    gs_pair_entry *nb;            /* n * nb_cap: each grain's neighbours, sorted by j (gs_lists.c) */
     uint32_t nb_cap;
     gs_pair_entry *nb_scratch;    /* 2 nb_cap, for gs_pair_refresh */
     uint32_t *nb_added;           /* n: the neighbours gs_pair_refresh added */
     uint64_t pair_refreshes;      /* pair lists rebuilt one by one */
-    uint32_t *scat_count;         /* n */
     gs_scat_entry *scat;          /* n * scat_cap */
     uint32_t scat_cap;
     uint64_t rebuilds;
@@ -110,18 +118,16 @@ typedef struct {
     int skip;
     uint64_t *next_search;
     /* free flight in closed form (gs_jump.c): a grain certified free is put
-     * to sleep.  Its pos and vel then hold its state at step anchor[i] (acc is
+     * to sleep.  Its pos and vel then hold its state at step g[i].anchor (acc is
      * (0, 0, -g), alpha 0, omega constant) and it is not stepped until step
-     * wake[i], when its state is computed from the anchor exactly
+     * g[i].wake, when its state is computed from the anchor exactly
      * (gs_flight) and it is stepped again; wake[i] = 0 means awake.  The awake
      * grains are act[0..nact).  Sleepers wait in a heap by wake step. */
     int jump;
-    uint64_t *anchor, *wake;
-    unsigned char *relies;        /* a sleeper's certificate assumed its free neighbours stay free */
     uint32_t *act, nact;          /* in no particular order */
     uint64_t *cpair_key;          /* this step's touching pairs: i << 32 | place in i's list */
     size_t cpair_cap;
-    uint32_t *heap, *hpos, nheap; /* hpos[i]: i's place in heap, UINT32_MAX if none */
+    uint32_t *heap, nheap;        /* g[i].hpos: i's place in heap, UINT32_MAX if none */
     uint64_t *hkey;               /* wake step of heap[p] */
     double *view_pos, *view_vel;  /* gs_sim_view's output, 3 n each */
     /* cell grid over ref, for finding neighbours */

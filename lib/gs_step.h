@@ -97,16 +97,16 @@ static inline double gs_wrap(double x, double L)
     return w >= L ? 0 : w;
 }
 
-/* Squared horizontal distance of grain i from where ref (2 n) holds it. */
-static inline double gs_moved2(const gs_sim *s, const double *ref, uint32_t i)
+/* Squared horizontal distance of grain i from ref. */
+static inline double gs_moved2(const gs_sim *s, uint32_t i, const double ref[2])
 {
-    double dx = s->s.pos[3 * i] - ref[2 * i], dy = s->s.pos[3 * i + 1] - ref[2 * i + 1];
+    double dx = s->s.pos[3 * i] - ref[0], dy = s->s.pos[3 * i + 1] - ref[1];
     return dx * dx + dy * dy;
 }
 /* Grain i has moved more than skin/2 from its pair list's ref. */
 static inline int gs_pair_stale(const gs_sim *s, uint32_t i)
 {
-    return gs_moved2(s, s->ref, i) > 0.25 * s->skin * s->skin;
+    return gs_moved2(s, i, s->g[i].ref) > 0.25 * s->skin * s->skin;
 }
 
 /* Where grain i is at step `step` and how fast it goes, when it is in free
@@ -115,7 +115,7 @@ static inline int gs_pair_stale(const gs_sim *s, uint32_t i)
 static inline void gs_flight(const gs_sim *s, uint32_t i, uint64_t step, double x[3], double v[3])
 {
     const double *x0 = &s->s.pos[3 * (size_t)i], *v0 = &s->s.vel[3 * (size_t)i];
-    double tau = (double)(step - s->anchor[i]) * s->m.dt, g = s->m.gravity;
+    double tau = (double)(step - s->g[i].anchor) * s->m.dt, g = s->m.gravity;
     x[0] = x0[0] + v0[0] * tau;
     x[1] = x0[1] + v0[1] * tau;
     x[2] = x0[2] + (v0[2] - 0.5 * g * tau) * tau;
@@ -127,7 +127,7 @@ static inline void gs_flight(const gs_sim *s, uint32_t i, uint64_t step, double 
 /* Grain j's position and velocity now, asleep or not. */
 static inline void gs_current(const gs_sim *s, uint32_t j, double x[3], double v[3])
 {
-    if (s->wake && s->wake[j]) {
+    if (s->g[j].wake) {
         gs_flight(s, j, s->s.step, x, v);
         return;
     }

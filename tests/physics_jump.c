@@ -122,14 +122,14 @@ static long lists_wrong(const gs_sim *s, const double *pos)
         int bad = 0;
         for (uint32_t j = 0; j < s->s.n; j++) {
             if (j == i) continue;
-            double dx = s->ref[2 * i] - s->ref[2 * j], dy = s->ref[2 * i + 1] - s->ref[2 * j + 1];
+            double dx = s->g[i].ref[0] - s->g[j].ref[0], dy = s->g[i].ref[1] - s->g[j].ref[1];
             double ox = L * nearbyint(dx / L), oy = L * nearbyint(dy / L);
             if ((dx - ox) * (dx - ox) + (dy - oy) * (dy - oy) >= rl * rl) continue;
-            if (q >= s->nb_count[i] || list[q].j != j || list[q].ox != ox || list[q].oy != oy) bad = 1;
+            if (q >= s->g[i].nb_count || list[q].j != j || list[q].ox != ox || list[q].oy != oy) bad = 1;
             q++;
         }
-        double mx = pos[3 * i] - s->ref[2 * i], my = pos[3 * i + 1] - s->ref[2 * i + 1];
-        if (q != s->nb_count[i] || mx * mx + my * my > 0.25 * s->skin * s->skin * (1 + 1e-9)) bad = 1;
+        double mx = pos[3 * i] - s->g[i].ref[0], my = pos[3 * i + 1] - s->g[i].ref[1];
+        if (q != s->g[i].nb_count || mx * mx + my * my > 0.25 * s->skin * s->skin * (1 + 1e-9)) bad = 1;
         wrong += bad;
     }
     return wrong;
@@ -151,7 +151,7 @@ static void test_certificates(const scene *sc, long nsteps)
             lists_bad += lists_wrong(&s, pos);
         }
         for (uint32_t i = 0; i < s.s.n; i++) {
-            if (!s.wake[i]) continue;
+            if (!s.g[i].wake) continue;
             checked++;
             if (overlaps(&s, i, &pos[3 * i], pos, zf)) {
                 if (first_bad < 0) first_bad = k;

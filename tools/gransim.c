@@ -523,24 +523,30 @@ static void get_le_doubles(double *v, const unsigned char *p, size_t n)
 static void pack_flight(unsigned char *p, const gs_sim *sim)
 {
     size_t n = sim->s.n;
-    put_le_u64s(p, sim->anchor, n);
-    put_le_u64s(p + 8 * n, sim->wake, n);
-    put_le_doubles(p + 16 * n, sim->ref, 2 * n);
-    put_le_doubles(p + 32 * n, sim->sref, 2 * n);
-    memcpy(p + 48 * n, sim->relies, n);
+    for (size_t i = 0; i < n; i++) {
+        const gs_grain *g = &sim->g[i];
+        put_le_u64s(p + 8 * i, &g->anchor, 1);
+        put_le_u64s(p + 8 * (n + i), &g->wake, 1);
+        put_le_doubles(p + 16 * (n + i), g->ref, 2);
+        put_le_doubles(p + 16 * (2 * n + i), g->sref, 2);
+        p[48 * n + i] = g->relies;
+    }
 }
 
 /* 0, or -1 when the wake steps do not fit the checkpoint's step. */
 static int unpack_flight(gs_sim *sim, const unsigned char *p)
 {
     size_t n = sim->s.n;
-    get_le_u64s(sim->anchor, p, n);
-    get_le_u64s(sim->wake, p + 8 * n, n);
-    get_le_doubles(sim->ref, p + 16 * n, 2 * n);
-    get_le_doubles(sim->sref, p + 32 * n, 2 * n);
-    memcpy(sim->relies, p + 48 * n, n);
+    for (size_t i = 0; i < n; i++) {
+        gs_grain *g = &sim->g[i];
+        get_le_u64s(&g->anchor, p + 8 * i, 1);
+        get_le_u64s(&g->wake, p + 8 * (n + i), 1);
+        get_le_doubles(g->ref, p + 16 * (n + i), 2);
+        get_le_doubles(g->sref, p + 16 * (2 * n + i), 2);
+        g->relies = p[48 * n + i];
+    }
     for (size_t i = 0; i < n; i++)
-        if (sim->wake[i] && (sim->wake[i] <= sim->s.step || sim->anchor[i] > sim->s.step)) return -1;
+        if (sim->g[i].wake && (sim->g[i].wake <= sim->s.step || sim->g[i].anchor > sim->s.step)) return -1;
     return 0;
 }
 
