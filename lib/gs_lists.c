@@ -101,7 +101,9 @@ static uint32_t collect(const gs_sim *s, uint32_t i, gs_pair_entry *out, uint32_
     return cnt;
 }
 
-/* Room for cap neighbours a grain (and the refresh's scratch lists). */
+/* Room for cap neighbours a grain (and the refresh's scratch lists, whose
+ * first half is kept: a refresh that outgrows the room still needs the old
+ * list it saved there). */
 static int alloc_pairs(gs_sim *s, uint32_t cap)
 {
     size_t n = s->s.n ? s->s.n : 1;
@@ -111,6 +113,7 @@ static int alloc_pairs(gs_sim *s, uint32_t cap)
         free(scratch);
         return -1;
     }
+    if (s->nb_scratch) memcpy(scratch, s->nb_scratch, s->nb_cap * sizeof *scratch);
     free(s->nb);
     free(s->nb_scratch);
     s->nb = nb;
@@ -175,6 +178,7 @@ int gs_pair_refresh(gs_sim *s, uint32_t i)
     s->pair_refreshes++;
     if (!fits) { /* a list would overflow: all of them again, with room */
         if (build_pairs(s)) return -1;
+        old = s->nb_scratch; /* moved, with its contents */
         const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
         nadd = 0;
         for (uint32_t a = 0, b = 0; a < s->g[i].nb_count; a++) {
