@@ -97,20 +97,33 @@ echo " plain grain-step costs; searched%: grain-steps the jump integrator steppe
 
 echo
 echo "== simulator: cost against size at phi 0.15, Gamma 3.5, e_n 0.36 (jump; 0.3 s after placement)"
-printf '%-5s %-7s %-8s %9s %9s %10s %10s %12s\n' L N scatterers "ns" "s/s" "max RSS MB" "rebuilds" "pair lists"
+echo "(each size run 3 times, the sizes in turn; the fastest of the 3 kept: the machine is shared)"
+printf '%-5s %-7s %-8s %9s %9s %9s %10s %10s %12s\n' L N scatterers "ns" "vs L 16" "s/s" "max RSS MB" "rebuilds" "pair lists"
+for round in 1 2 3; do
+    for L in 16 32 64 160; do
+        n=$(awk -v l=$L 'BEGIN { printf "%d", 1680 * 0.15 * (l / 16)^2 + 0.5 }')
+        ns=$(awk -v l=$L 'BEGIN { printf "%d", 4100 * (l / 16)^2 + 0.5 }')
+        [ -s "$D/sub-$L.gfr" ] || "$BIN/mksubstrate" --L "$L" --n "$ns" --seed 3 --quiet -o "$D/sub-$L.gfr"
+        /usr/bin/time -f 'rss %M' "$BIN/gransim" --L "$L" --substrate "$D/sub-$L.gfr" --n "$n" --transient 0.3 --time 0 \
+            --every 0.01 --seed 5 -o /dev/null >"$D/scale-$L-$round.err" 2>&1 || true
+    done
+done
 for L in 16 32 64 160; do
     n=$(awk -v l=$L 'BEGIN { printf "%d", 1680 * 0.15 * (l / 16)^2 + 0.5 }')
     ns=$(awk -v l=$L 'BEGIN { printf "%d", 4100 * (l / 16)^2 + 0.5 }')
-    [ -s "$D/sub-$L.gfr" ] || "$BIN/mksubstrate" --L "$L" --n "$ns" --seed 3 --quiet -o "$D/sub-$L.gfr"
-    /usr/bin/time -f 'rss %M' "$BIN/gransim" --L "$L" --substrate "$D/sub-$L.gfr" --n "$n" --transient 0.3 --time 0 \
-        --every 0.01 --seed 5 -o /dev/null >"$D/scale-$L.err" 2>&1 || true
-    awk -v L="$L" -v n="$n" -v ns="$ns" '
-        /ns per grain-step/ { for (i = 1; i <= NF; i++) { if ($i == "ns") c = $(i - 1); if ($i == "simulated") r = $(i - 1) } }
+    # ns per grain-step of the fastest run, from its simulated s per wall s
+    # (4 digits) and the paper's dt, t_n/100
+    awk -v L="$L" -v n="$n" -v ns="$ns" -v ref="${ref:-}" -v dt=7.1e-7 '
+        /ns per grain-step/ { for (i = 1; i <= NF; i++) if ($i == "simulated") r = $(i - 1); if (r > best) best = r }
         /neighbour lists built/ { b = $5; p = $(NF - 5) }
-        /^rss / { m = $2 / 1024 }
-        END { printf "%-5s %-7s %-8s %9s %9.4g %10.1f %10s %12s\n", L, n, ns, c, 1 / r, m, b, p }' "$D/scale-$L.err"
+        /^rss / { if ($2 / 1024 > m) m = $2 / 1024 }
+        END { c = 1e9 * dt / (best * n); printf "%-5s %-7s %-8s %9.3f %9s %9.4g %10.1f %10s %12s\n", L, n, ns, c,
+              ref == "" ? "1" : sprintf("%.2f", c / ref), 1 / best, m, b, p
+              print c > "/dev/stderr" }' "$D"/scale-$L-*.err 2>"$D/scale-$L.ns"
+    [ -n "${ref:-}" ] || ref=$(cat "$D/scale-$L.ns")
 done
-echo "(ns: per grain-step; max RSS: the whole process, frames written every 0.01 s)"
+echo "(ns: per grain-step; vs L 16: its ratio to L 16's; max RSS: the whole process, frames written every 0.01 s;"
+echo " rebuilds: lists built for every grain; pair lists: rebuilt for one grain)"
 
 echo
 echo "== simulator: the paper preset projected, and two realisations at once"
