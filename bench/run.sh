@@ -65,9 +65,12 @@ fi
 echo
 echo "== simulator: the paper's scene, dt = t_n/100, one core, every integrator and LAMMPS in the same run"
 echo "(gransim: 1 s simulated after placement, frames every 0.01 s to /dev/null; LAMMPS: bench/lammps,"
-echo " transient phase without output, 0.1 s)"
+echo " transient phase without output, 0.1 s; each run 3 times, in turn, and the fastest kept: the machine is shared)"
 printf '%-5s %-4s %9s %9s %9s %9s %9s %9s %8s %9s %9s %11s %9s\n' phi N "plain ns" "skip ns" "jump ns" "plain s/s" \
     "jump s/s" "pl/jump" "contact%" "searched%" "1/contact" "LAMMPS s/s" "L/jump"
+best() { # the line of stdin whose field 2 is least
+    sort -g -k2,2 | head -n 1
+}
 sim() { # N INTEGRATOR: "ns-per-grain-step wall-s-per-sim-s contact% searched%"
     "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --transient 1 --time 0 --every 0.01 --seed 5 \
         --integrator "$2" -o /dev/null 2>&1 |
@@ -78,11 +81,20 @@ sim() { # N INTEGRATOR: "ns-per-grain-step wall-s-per-sim-s contact% searched%"
 for pair in "0.15 252" "0.35 588"; do
     set -- $pair
     phi=$1 n=$2
-    set -- $(sim "$n" plain) $(sim "$n" skip) $(sim "$n" jump)
+    rm -f "$D/sim-plain" "$D/sim-skip" "$D/sim-jump" "$D/sim-lammps"
+    for round in 1 2 3; do
+        for integ in plain skip jump; do
+            echo "$(sim "$n" $integ)" >>"$D/sim-$integ"
+        done
+        if command -v lmp >/dev/null 2>&1; then
+            sh "$HERE/lammps/run.sh" -n -s 5 phi="$phi" ttrans=0.1 trec=0.01 tdump=0.01 2>&1 |
+                awk '/^run.sh: transient/ { for (i = 1; i <= NF; i++) if ($i == "wall" && $(i + 1) == "s") w = $(i - 1) } END { print "-", w }' >>"$D/sim-lammps"
+        fi
+    done
+    set -- $(best <"$D/sim-plain") $(best <"$D/sim-skip") $(best <"$D/sim-jump")
     pns=$1 pw=$2 sns=$5 jns=$9 jw=${10} contact=${11} searched=${12}
     if command -v lmp >/dev/null 2>&1; then
-        lw=$(sh "$HERE/lammps/run.sh" -n -s 5 phi="$phi" ttrans=0.1 trec=0.01 tdump=0.01 2>&1 |
-            awk '/^run.sh: transient/ { for (i = 1; i <= NF; i++) if ($i == "wall" && $(i + 1) == "s") w = $(i - 1) } END { print w }')
+        lw=$(best <"$D/sim-lammps" | awk '{ print $2 }')
         ratio=$(awk -v a="$lw" -v b="$jw" 'BEGIN { printf "%.1fx", a / b }')
     else
         lw="-" ratio="(no lmp)"
