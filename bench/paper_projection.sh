@@ -10,7 +10,7 @@
 # 1 s after placement gives the cost per grain-step c; the intermediate phi
 # take c interpolated linearly; a run costs N c steps(50 s).  Two runs at
 # once (one per core, as make -j2 runs the preset) give the throughput of
-# both cores against one.
+# both cores against one (fastest of 3 rounds each).
 set -eu
 BIN=$1
 D=$2
@@ -35,14 +35,19 @@ awk -v steps="$(awk 'BEGIN { printf "%.0f", 50 / (7.1e-5 / 100) }')" '
     { for (k = 0; k < 5; k++) { n = 252 + 84 * k; c = $1 + ($2 - $1) * k / 4; tot += 10 * n * c * 1e-9 * steps } }
     END { printf "paper preset projected: %.0f core-seconds = %.1f h on one core, %.1f h on two (300 runs of 50 s)\n",
                  tot, tot / 3600, tot / 7200 }' "$D/proj.txt"
-# two realisations at once
-t0=$(date +%s.%N)
-"$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 7 -q -o /dev/null
-t1=$(date +%s.%N)
-"$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 7 -q -o /dev/null &
-"$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 8 -q -o /dev/null &
-wait
-t2=$(date +%s.%N)
-awk -v a="$t0" -v b="$t1" -v c="$t2" 'BEGIN { one = b - a; two = c - b
-    printf "realisations of 1 s (N 252): one alone %.2f s wall, two at once %.2f s: %.2f times the throughput on two cores; %.0f realisations of 50 s per hour\n",
-           one, two, 2 * one / two, 3600 / (two / 2 * 50) }'
+# two realisations at once, against one alone: 3 rounds in turn, the
+# fastest of each kept (the machine is shared)
+: > "$D/two.txt"
+for round in 1 2 3; do
+    t0=$(date +%s.%N)
+    "$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 7 -q -o /dev/null
+    t1=$(date +%s.%N)
+    "$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 7 -q -o /dev/null &
+    "$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 8 -q -o /dev/null &
+    wait
+    t2=$(date +%s.%N)
+    echo "$t0 $t1 $t2" >> "$D/two.txt"
+done
+awk '{ a = $2 - $1; b = $3 - $2; if (NR == 1 || a < one) one = a; if (NR == 1 || b < two) two = b }
+    END { printf "realisations of 1 s (N 252), fastest of 3: one alone %.2f s wall, two at once %.2f s: %.2f times the throughput on two cores; %.0f realisations of 50 s per hour\n",
+          one, two, 2 * one / two, 3600 / (two / 2 * 50) }' "$D/two.txt"

@@ -13,18 +13,18 @@
  *     from the anchor, and the step moves and searches it as any grain;
  *   - when a neighbour has a grain-grain contact (nothing then bounds where
  *     it goes), or any contact if the certificate counted on that
- *     neighbour's free flight (relies[]): its state now is computed, its
- *     scatterer list refreshed if it moved too far, and it is searched from
- *     the next step on;
+ *     neighbour's free flight (its relies flag): its state now is computed,
+ *     its scatterer list refreshed if it moved too far, and it is searched
+ *     from the next step on;
  *   - when an awake grain that strayed skin/2 from where its pair list was
  *     made gets a new one that lists it (its certificate did not know that
  *     grain): its state at the previous step is computed and it is moved and
  *     searched with the awake grains.
  * The result differs from the plain integrator's only by rounding: the
  * closed form rounds differently from step-by-step sums.  Everything here
- * depends only on the state, wake[], anchor[], relies[] and the lists' refs
- * (all checkpointed), never on the order of the queue or of the awake list, so a
- * resumed run gives the same bits.
+ * depends only on the state, each grain's wake and anchor steps, relies
+ * flag and the lists' refs (all checkpointed), never on the order of the
+ * queue or of the awake list, so a resumed run gives the same bits.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -131,8 +131,8 @@ static int cmp_u64(const void *a, const void *b)
 }
 
 /* The pairs of awake grains (a sleeper touches nothing), each once.  The
- * forces of those touching are summed in the order of the pair list (lower
- * index, then the higher's place in its list), whatever the order of the
+ * forces of those touching are summed in the order of the pair (lower
+ * index, then higher: the lists are sorted), whatever the order of the
  * awake list: a fixed order. */
 static int awake_pairs(gs_sim *s)
 {
@@ -187,7 +187,9 @@ static void certify(gs_sim *s, double zf, double vzf)
 {
     uint64_t step = s->s.step;
     double dt = s->m.dt;
-        uint32_t woken = s->nact; /* those woken below are appended from here */
+    uint32_t woken = s->nact; /* those woken below are appended from here */
+    /* g[].mark: kept awake this step (touched, or next to a grain-grain
+     * contact), cleared at the end */
     for (uint32_t t = 0; t < s->ntouched; t++) {
         uint32_t i = s->tlist[t];
         s->g[i].mark = 1;

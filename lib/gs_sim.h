@@ -78,7 +78,7 @@ typedef struct {
     unsigned char touched;       /* this step */
     unsigned char sphere_touched; /* ... by another grain */
     unsigned char relies;        /* jump: its certificate assumed its free neighbours stay free */
-    unsigned char mark;          /* scratch for one pass */
+    unsigned char mark;          /* scratch for one pass (busy, kept awake) */
 } gs_grain;
 
 typedef struct {
@@ -118,11 +118,12 @@ typedef struct {
     int skip;
     uint64_t *next_search;
     /* free flight in closed form (gs_jump.c): a grain certified free is put
-     * to sleep.  Its pos and vel then hold its state at step g[i].anchor (acc is
-     * (0, 0, -g), alpha 0, omega constant) and it is not stepped until step
-     * g[i].wake, when its state is computed from the anchor exactly
-     * (gs_flight) and it is stepped again; wake[i] = 0 means awake.  The awake
-     * grains are act[0..nact).  Sleepers wait in a heap by wake step. */
+     * to sleep.  Its pos and vel then hold its state at step g[i].anchor
+     * (acc is (0, 0, -g), alpha 0, omega constant) and it is not stepped
+     * until step g[i].wake, when its state is computed from the anchor
+     * exactly (gs_flight) and it is stepped again; g[i].wake = 0 means awake.
+     * The awake grains are act[0..nact).  Sleepers wait in a heap by wake
+     * step. */
     int jump;
     uint32_t *act, nact;          /* in no particular order */
     uint64_t *cpair_key;          /* this step's touching pairs: i << 32 | place in i's list */
@@ -161,8 +162,8 @@ void gs_freeflight_update(gs_sim *s);
 /* The step of the jump integrator (gs_jump.c; gs_sim_step calls it when
  * s->jump is set). */
 int gs_jump_step(gs_sim *s);
-/* Rebuild the jump integrator's queue and awake list from wake[] (after a
- * checkpoint was restored). */
+/* Rebuild the jump integrator's queue and awake list from each grain's wake
+ * step (after a checkpoint was restored). */
 void gs_jump_restore(gs_sim *s);
 /* Positions and velocities of every grain at the current step, sleepers
  * included (spins are s->s.omega: constant in free flight).  The arrays stay
