@@ -283,10 +283,14 @@ static int out_of_memory(gs_sim *s)
 int gs_jump_step(gs_sim *s)
 {
     /* wake those whose next step may hold a contact, at their state now */
+    double scat_lim = 0.25 * s->skin_scat * s->skin_scat; /* gs_scat_refresh_stale's */
     while (s->nheap && s->hkey[0] <= s->s.step + 1) {
         uint32_t i = s->heap[0];
         heap_remove(s, i);
         wake(s, i, s->s.step);
+        /* its scatterer list will be renewed in this step: the grid is far
+         * from the cache in a large box */
+        if (gs_moved2(s, i, s->g[i].sref) > scat_lim) gs_scat_prefetch(s, i);
     }
     s->s.step++;
     const gs_model *m = &s->m;
@@ -298,7 +302,6 @@ int gs_jump_step(gs_sim *s)
      * (which touch no other grain).  Sleepers woken by a renewed list are
      * appended, already moved, and have not strayed. */
     uint32_t moved = s->nact;
-    double scat_lim = 0.25 * s->skin_scat * s->skin_scat; /* gs_scat_refresh_stale's */
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
         if (q < moved) {

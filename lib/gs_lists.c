@@ -244,6 +244,25 @@ static int build_scat_one(gs_sim *s, uint32_t i)
     return 0;
 }
 
+void gs_scat_prefetch(const gs_sim *s, uint32_t i)
+{
+#ifdef __GNUC__
+    double L = s->m.L;
+    int ns = s->ns;
+    if (!s->s.nsub || ns < 3) return;
+    int cx = (int)(gs_wrap(s->s.pos[3 * i], L) / s->scell), cy = (int)(gs_wrap(s->s.pos[3 * i + 1], L) / s->scell);
+    if (cx >= ns) cx = ns - 1;
+    if (cy >= ns) cy = ns - 1;
+    for (int dy = -1; dy <= 1; dy++) {
+        size_t g = (size_t)((cy + dy + ns) % ns) * ns + (size_t)((cx - 1 + ns) % ns);
+        const char *p = (const char *)&s->sgrid[s->sgrid_start[g]];
+        for (int line = 0; line < 3; line++) __builtin_prefetch(p + 64 * line);
+    }
+#else
+    (void)s, (void)i;
+#endif
+}
+
 /* Every scatterer list, from sref, growing the storage until they fit. */
 static int build_scat_all(gs_sim *s)
 {

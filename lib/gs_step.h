@@ -67,6 +67,9 @@ int gs_pair_refresh(gs_sim *s, uint32_t i);
 /* Rebuild the scatterer list of each grain of list[0..n) that has moved
  * more than skin_scat/2 from its sref.  0, or -1 out of memory. */
 int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n);
+/* Start loading the scatterer grid around grain i, which will soon renew
+ * its scatterer list (a hint: nothing changes). */
+void gs_scat_prefetch(const gs_sim *s, uint32_t i);
 /* Throw away the last step's touched flags and start a new touched list. */
 void gs_touched_reset(gs_sim *s);
 /* The touched grains have finite accelerations and spins; else s->fail. */
