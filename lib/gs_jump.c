@@ -283,14 +283,13 @@ static int out_of_memory(gs_sim *s)
 int gs_jump_step(gs_sim *s)
 {
     /* wake those whose next step may hold a contact, at their state now */
-    double scat_lim = 0.25 * s->skin_scat * s->skin_scat; /* gs_scat_refresh_stale's */
     while (s->nheap && s->hkey[0] <= s->s.step + 1) {
         uint32_t i = s->heap[0];
         heap_remove(s, i);
         wake(s, i, s->s.step);
         /* its scatterer list will be renewed in this step: the grid is far
          * from the cache in a large box */
-        if (gs_moved2(s, i, s->g[i].sref) > scat_lim) gs_scat_prefetch(s, i);
+        if (gs_scat_stale(s, i)) gs_scat_prefetch(s, i);
     }
     s->s.step++;
     const gs_model *m = &s->m;
@@ -308,7 +307,7 @@ int gs_jump_step(gs_sim *s)
             gs_predict_one(s, i);
             if (gs_pair_stale(s, i) && refresh_stray(s, i)) return out_of_memory(s);
         }
-        if (gs_moved2(s, i, s->g[i].sref) > scat_lim && gs_scat_refresh_stale(s, &i, 1)) return out_of_memory(s);
+        if (gs_scat_stale(s, i) && gs_scat_refresh(s, i)) return out_of_memory(s);
         gs_walls(s, i, zf, vzf);
     }
     if (awake_pairs(s)) return out_of_memory(s);

@@ -24,9 +24,7 @@
 static uint32_t ref_cell(const gs_sim *s, uint32_t i)
 {
     int nc = s->nc;
-    int cx = (int)(gs_wrap(s->g[i].ref[0], s->m.L) / s->cell), cy = (int)(gs_wrap(s->g[i].ref[1], s->m.L) / s->cell);
-    if (cx >= nc) cx = nc - 1;
-    if (cy >= nc) cy = nc - 1;
+    int cx = gs_cell_of(s->g[i].ref[0], s->m.L, s->cell, nc), cy = gs_cell_of(s->g[i].ref[1], s->m.L, s->cell, nc);
     return (uint32_t)(cy * nc + cx);
 }
 
@@ -63,6 +61,18 @@ static int near_ref(const gs_sim *s, uint32_t i, uint32_t j, gs_pair_entry *e)
     if (dx * dx + dy * dy >= rl * rl) return 0;
     *e = (gs_pair_entry){j, ox, oy};
     return 1;
+}
+
+/* The entries of now[0..n_now) not in old[0..n_old) (both sorted), into
+ * out; their number. */
+static uint32_t gained(const gs_pair_entry *old, uint32_t n_old, const gs_pair_entry *now, uint32_t n_now, uint32_t *out)
+{
+    uint32_t nadd = 0;
+    for (uint32_t a = 0, b = 0; a < n_now; a++) {
+        while (b < n_old && old[b].j < now[a].j) b++;
+        if (!(b < n_old && old[b].j == now[a].j)) out[nadd++] = now[a].j;
+    }
+    return nadd;
 }
 
 /* Insert e into the sorted list of cnt entries (room for one more). */
@@ -166,26 +176,16 @@ int gs_pair_refresh(gs_sim *s, uint32_t i)
         cell_remove(s, i);
         cell_insert(s, i);
     }
-    uint32_t n_now = collect(s, i, now, cap);
-    /* the new neighbours: in now and not in old (both sorted) */
-    uint32_t nadd = 0, fits = n_now <= cap;
-    for (uint32_t a = 0, b = 0; fits && a < n_now; a++) {
-        while (b < n_old && old[b].j < now[a].j) b++;
-        if (b < n_old && old[b].j == now[a].j) continue;
-        if (s->g[now[a].j].nb_count == cap) fits = 0;
-        else s->nb_added[nadd++] = now[a].j;
-    }
+    uint32_t n_now = collect(s, i, now, cap), nadd = 0;
+    int fits = n_now <= cap;
+    if (fits) nadd = gained(old, n_old, now, n_now, s->nb_added);
+    /* a neighbour gained needs room for i too */
+    for (uint32_t a = 0; a < nadd && fits; a++) fits = s->g[s->nb_added[a]].nb_count < cap;
     s->pair_refreshes++;
     if (!fits) { /* a list would overflow: all of them again, with room */
         if (build_pairs(s)) return -1;
         old = s->nb_scratch; /* moved, with its contents */
-        const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
-        nadd = 0;
-        for (uint32_t a = 0, b = 0; a < s->g[i].nb_count; a++) {
-            while (b < n_old && old[b].j < list[a].j) b++;
-            if (!(b < n_old && old[b].j == list[a].j)) s->nb_added[nadd++] = list[a].j;
-        }
-        return (int)nadd;
+        return (int)gained(old, n_old, s->nb + (size_t)i * s->nb_cap, s->g[i].nb_count, s->nb_added);
     }
     for (uint32_t b = 0; b < n_old; b++) remove_entry(s, old[b].j, i);
     for (uint32_t a = 0; a < n_now; a++) {
@@ -206,11 +206,8 @@ static int build_scat_one(gs_sim *s, uint32_t i)
     const gs_model *m = &s->m;
     double L = m->L, rl = m->rc_scat + s->skin_scat;
     double xi = s->g[i].sref[0], yi = s->g[i].sref[1];
-    double xw = gs_wrap(xi, L), yw = gs_wrap(yi, L);
     int ns = s->ns;
-    int cx = (int)(xw / s->scell), cy = (int)(yw / s->scell);
-    if (cx >= ns) cx = ns - 1;
-    if (cy >= ns) cy = ns - 1;
+    int cx = gs_cell_of(xi, L, s->scell, ns), cy = gs_cell_of(yi, L, s->scell, ns);
     int span = ns >= 3 ? 1 : 0;
     gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
     uint32_t cnt = 0;
@@ -250,9 +247,7 @@ void gs_scat_prefetch(const gs_sim *s, uint32_t i)
     double L = s->m.L;
     int ns = s->ns;
     if (!s->s.nsub || ns < 3) return;
-    int cx = (int)(gs_wrap(s->s.pos[3 * i], L) / s->scell), cy = (int)(gs_wrap(s->s.pos[3 * i + 1], L) / s->scell);
-    if (cx >= ns) cx = ns - 1;
-    if (cy >= ns) cy = ns - 1;
+    int cx = gs_cell_of(s->s.pos[3 * i], L, s->scell, ns), cy = gs_cell_of(s->s.pos[3 * i + 1], L, s->scell, ns);
     for (int dy = -1; dy <= 1; dy++) {
         size_t g = (size_t)((cy + dy + ns) % ns) * ns + (size_t)((cx - 1 + ns) % ns);
         const char *p = (const char *)&s->sgrid[s->sgrid_start[g]];
@@ -285,18 +280,18 @@ static int build_scat_all(gs_sim *s)
     }
 }
 
+int gs_scat_refresh(gs_sim *s, uint32_t i)
+{
+    s->g[i].sref[0] = s->s.pos[3 * i];
+    s->g[i].sref[1] = s->s.pos[3 * i + 1];
+    s->scat_refreshes++;
+    return build_scat_one(s, i) && build_scat_all(s) ? -1 : 0;
+}
+
 int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n)
 {
-    if (!s->s.nsub) return 0;
-    double lim = 0.25 * s->skin_scat * s->skin_scat;
-    for (uint32_t q = 0; q < n; q++) {
-        uint32_t i = list[q];
-        if (gs_moved2(s, i, s->g[i].sref) <= lim) continue;
-        s->g[i].sref[0] = s->s.pos[3 * i];
-        s->g[i].sref[1] = s->s.pos[3 * i + 1];
-        if (build_scat_one(s, i) && build_scat_all(s)) return -1;
-        s->scat_refreshes++;
-    }
+    for (uint32_t q = 0; q < n; q++)
+        if (gs_scat_stale(s, list[q]) && gs_scat_refresh(s, list[q])) return -1;
     return 0;
 }
 
@@ -323,8 +318,7 @@ int gs_sim_build_lists(gs_sim *s)
 
 int gs_lists_stale(const gs_sim *s)
 {
-    double lim = 0.25 * s->skin * s->skin;
     for (uint32_t i = 0; i < s->s.n; i++)
-        if (gs_moved2(s, i, s->g[i].ref) > lim) return 1;
+        if (gs_pair_stale(s, i)) return 1;
     return 0;
 }

@@ -23,6 +23,14 @@ static void *xcalloc(size_t n, size_t size, int *bad)
     return p;
 }
 
+/* The grid cell of scatterer k. */
+static size_t scat_cell(const gs_sim *s, uint32_t k)
+{
+    double L = s->m.L;
+    int cx = gs_cell_of(s->s.sub[2 * k], L, s->scell, s->ns), cy = gs_cell_of(s->s.sub[2 * k + 1], L, s->scell, s->ns);
+    return (size_t)cy * s->ns + cx;
+}
+
 int gs_sim_init(gs_sim *s)
 {
     uint32_t n = s->s.n, nsub = s->s.nsub;
@@ -73,19 +81,12 @@ int gs_sim_init(gs_sim *s)
     /* counting sort of scatterers by cell (stable: index order within a cell) */
     uint32_t *count = calloc(ncell + 1, sizeof(uint32_t));
     if (!count) return -1;
-    for (uint32_t k = 0; k < nsub; k++) {
-        int cx = (int)(gs_wrap(s->s.sub[2 * k], L) / s->scell), cy = (int)(gs_wrap(s->s.sub[2 * k + 1], L) / s->scell);
-        if (cx >= s->ns) cx = s->ns - 1;
-        if (cy >= s->ns) cy = s->ns - 1;
-        count[(size_t)cy * s->ns + cx + 1]++;
-    }
+    for (uint32_t k = 0; k < nsub; k++)
+        count[scat_cell(s, k) + 1]++;
     for (size_t c = 0; c < ncell; c++) count[c + 1] += count[c];
     memcpy(s->sgrid_start, count, (ncell + 1) * sizeof(uint32_t));
     for (uint32_t k = 0; k < nsub; k++) {
-        int cx = (int)(gs_wrap(s->s.sub[2 * k], L) / s->scell), cy = (int)(gs_wrap(s->s.sub[2 * k + 1], L) / s->scell);
-        if (cx >= s->ns) cx = s->ns - 1;
-        if (cy >= s->ns) cy = s->ns - 1;
-        uint32_t q = count[(size_t)cy * s->ns + cx]++;
+        uint32_t q = count[scat_cell(s, k)]++;
         s->sgrid[q] = (gs_scat_entry){k, s->s.sub[2 * k], s->s.sub[2 * k + 1]};
     }
     free(count);

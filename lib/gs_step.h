@@ -64,8 +64,10 @@ int gs_lists_stale(const gs_sim *s);
  * the number of neighbours it gained, listed in s->nb_added; -1 when out of
  * memory. */
 int gs_pair_refresh(gs_sim *s, uint32_t i);
-/* Rebuild the scatterer list of each grain of list[0..n) that has moved
- * more than skin_scat/2 from its sref.  0, or -1 out of memory. */
+/* A new scatterer list for grain i from its position now (its sref is
+ * reset), or for each grain of list[0..n) that gs_scat_stale says needs one.
+ * 0, or -1 out of memory. */
+int gs_scat_refresh(gs_sim *s, uint32_t i);
 int gs_scat_refresh_stale(gs_sim *s, const uint32_t *list, uint32_t n);
 /* Start loading the scatterer grid around grain i, which will soon renew
  * its scatterer list (a hint: nothing changes). */
@@ -99,6 +101,12 @@ static inline double gs_wrap(double x, double L)
     double w = x - L * gs_floor(x / L);
     return w >= L ? 0 : w;
 }
+/* The cell, of n per side of width w (n w = L), that holds coordinate x. */
+static inline int gs_cell_of(double x, double L, double w, int n)
+{
+    int c = (int)(gs_wrap(x, L) / w);
+    return c >= n ? n - 1 : c;
+}
 
 /* Squared horizontal distance of grain i from ref. */
 static inline double gs_moved2(const gs_sim *s, uint32_t i, const double ref[2])
@@ -106,10 +114,15 @@ static inline double gs_moved2(const gs_sim *s, uint32_t i, const double ref[2])
     double dx = s->s.pos[3 * i] - ref[0], dy = s->s.pos[3 * i + 1] - ref[1];
     return dx * dx + dy * dy;
 }
-/* Grain i has moved more than skin/2 from its pair list's ref. */
+/* Grain i has moved more than skin/2 from its pair list's ref, or (with
+ * scatterers) skin_scat/2 from its scatterer list's. */
 static inline int gs_pair_stale(const gs_sim *s, uint32_t i)
 {
     return gs_moved2(s, i, s->g[i].ref) > 0.25 * s->skin * s->skin;
+}
+static inline int gs_scat_stale(const gs_sim *s, uint32_t i)
+{
+    return s->s.nsub && gs_moved2(s, i, s->g[i].sref) > 0.25 * s->skin_scat * s->skin_scat;
 }
 
 /* Where grain i is at step `step` and how fast it goes, when it is in free
