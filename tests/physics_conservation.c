@@ -81,20 +81,8 @@ static void model_defaults(gs_model *m)
  * scaled by vzf), spins ws. */
 static void place_grains(gs_sim *s, gt_rng *r, double zlo, double zhi, double vs, double vzf, double ws)
 {
-    double L = s->m.L, *x = s->s.pos;
     for (uint32_t i = 0; i < s->s.n; i++) {
-        for (int tries = 0;; tries++) {
-            double p[3] = {L * gt_rng_uniform(r), L * gt_rng_uniform(r), zlo + (zhi - zlo) * gt_rng_uniform(r)};
-            int free_ = 1;
-            for (uint32_t j = 0; j < i && free_; j++) {
-                double dx = min_image(p[0] - x[3 * j], L), dy = min_image(p[1] - x[3 * j + 1], L), dz = p[2] - x[3 * j + 2];
-                if (dx * dx + dy * dy + dz * dz < (SIGMA + 0.005) * (SIGMA + 0.005)) free_ = 0;
-            }
-            if (free_ || tries > 100000) {
-                memcpy(&x[3 * i], p, sizeof p);
-                break;
-            }
-        }
+        place_grain(s, r, i, zlo, zhi - zlo, 0.005);
         for (int c = 0; c < 3; c++) {
             s->s.vel[3 * i + c] = vs * gt_rng_normal(r) * (c == 2 ? vzf : 1);
             s->s.omega[3 * i + c] = ws * gt_rng_normal(r);

@@ -67,24 +67,12 @@ static void setup(gs_sim *s, const scene *sc, int jump)
     s->jump = jump;
     gt_rng r;
     gt_rng_seed(&r, sc->seed);
-    double L = sc->L;
     random_scatterers(s, &r, sc->nsub);
     /* grains above the scatterers' reach, not overlapping, moving at the
      * drive's speed scale */
-    double vs = m->amplitude * m->w + 5, *x = s->s.pos;
+    double vs = m->amplitude * m->w + 5;
     for (uint32_t i = 0; i < n; i++) {
-        for (int tries = 0;; tries++) {
-            double p[3] = {L * gt_rng_uniform(&r), L * gt_rng_uniform(&r), 0.36 + 0.05 * gt_rng_uniform(&r)};
-            int free_ = 1;
-            for (uint32_t j = 0; j < i && free_; j++) {
-                double dx = min_image(p[0] - x[3 * j], L), dy = min_image(p[1] - x[3 * j + 1], L), dz = p[2] - x[3 * j + 2];
-                if (dx * dx + dy * dy + dz * dz < (SIGMA + 0.01) * (SIGMA + 0.01)) free_ = 0;
-            }
-            if (free_ || tries > 100000) {
-                memcpy(&x[3 * i], p, sizeof p);
-                break;
-            }
-        }
+        place_grain(s, &r, i, 0.36, 0.05, 0.01);
         for (int c = 0; c < 3; c++) s->s.vel[3 * i + c] = vs * gt_rng_normal(&r);
     }
 }

@@ -1,5 +1,6 @@
 /* sim_fixture.h -- what the physics tests share: a simulation's state arrays
- * allocated and freed, the minimum image, and a random substrate.  Each test
+ * allocated and freed, the minimum image, a random substrate and random
+ * grain positions.  Each test
  * sets its own model (s->m) first. */
 #ifndef SIM_FIXTURE_H
 #define SIM_FIXTURE_H
@@ -54,6 +55,26 @@ UNUSED static void random_scatterers(gs_sim *s, gt_rng *r, uint32_t nsub)
                 break;
             }
         }
+}
+
+/* Grain i at a random place in the box of s->m, at a height in [z0, z0 + h],
+ * at least sigma + margin from grains 0 .. i-1 (wherever the 100001st try
+ * put it if none is that far). */
+UNUSED static void place_grain(gs_sim *s, gt_rng *r, uint32_t i, double z0, double h, double margin)
+{
+    double L = s->m.L, far = s->m.sigma + margin, *x = s->s.pos;
+    for (int tries = 0;; tries++) {
+        double p[3] = {L * gt_rng_uniform(r), L * gt_rng_uniform(r), z0 + h * gt_rng_uniform(r)};
+        int free_ = 1;
+        for (uint32_t j = 0; j < i && free_; j++) {
+            double dx = min_image(p[0] - x[3 * j], L), dy = min_image(p[1] - x[3 * j + 1], L), dz = p[2] - x[3 * j + 2];
+            if (dx * dx + dy * dy + dz * dz < far * far) free_ = 0;
+        }
+        if (free_ || tries > 100000) {
+            for (int c = 0; c < 3; c++) x[3 * i + c] = p[c];
+            return;
+        }
+    }
 }
 
 #endif
