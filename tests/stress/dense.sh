@@ -71,19 +71,11 @@ note "random placement at phi 0.6: $nplaced of 8 starts placed"
 
 # ---- dense runs ---------------------------------------------------------------------------
 A=$(calc "amplitude(3.5)")
-# dense_run NAME DESCRIPTION OPTIONS...: 1 s at Gamma 3.5, frames every 1e-4 s
+# dense_run NAME DESCRIPTION OPTIONS...: 1 s at Gamma 3.5
 dense_run() {
-    local name=$1 what=$2 s sc o start
+    local name=$1 what=$2
     shift 2
-    start=$(date +%s)
-    sim "$name" --L 4 "$@" --transient 0 --time 1 --every 1e-4
-    s=$?
-    sc=$(scan "$name" "$A" 0.754 "$(calc "overlap_bound(300)")")
-    overlaps_ok "$name" "$(get vmax "$sc")" "$A" 3.5 1e-4
-    o=$?
-    [ $s -eq 0 ] && sane "$sc" && [ $o -eq 0 ]
-    ok $? "$what, Gamma 3.5, 1 s (exit $s, $(($(date +%s) - start)) s wall): $(get frames "$sc") frames verify, no NaN, h $(fmt "$(get hmin "$sc")") .. $(fmt "$(get hmax "$sc")") cm inside the plates; $OVL"
-    [ $s -ne 0 ] && diag "$name.err"
+    gas_run "$name" "$what, Gamma 3.5" "$A" 3.5 300 1 "$@"
 }
 if [ -n "$placed" ]; then
     dense_run dsub "phi 0.6 over scatterers (seed $placed)" --substrate sub.gfr --phi 0.6 --seed "$placed"

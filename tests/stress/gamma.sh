@@ -88,16 +88,8 @@ A20=$(calc "amplitude(20)")
 for floor in scatterers flat; do
     opts=()
     [ $floor = scatterers ] && opts=(--substrate sub.gfr)
-    start=$(date +%s)
-    sim "g20$floor" --L 4 "${opts[@]}" --gamma 20 --transient 0 --time 1 --every 1e-4
-    s=$?
-    sc=$(scan "g20$floor" "$A20" 0.754 "$(calc "overlap_bound(500)")")
-    vmax=$(get vmax "$sc")
-    overlaps_ok "g20$floor" "$vmax" "$A20" 20 1e-4
-    o=$?
-    [ $s -eq 0 ] && sane "$sc" && [ $o -eq 0 ]
-    ok $? "Gamma 20 (plates at $(fmt "$(calc "$A20 * W")") cm/s), 16 grains, $floor, 1 s (exit $s, $(($(date +%s) - start)) s wall): $(get frames "$sc") frames verify, no NaN, h $(fmt "$(get hmin "$sc")") .. $(fmt "$(get hmax "$sc")") cm inside the plates; $OVL"
-    [ $s -ne 0 ] && diag "g20$floor.err"
+    gas_run "g20$floor" "Gamma 20 (plates at $(fmt "$(calc "$A20 * W")") cm/s), 16 grains, $floor" "$A20" 20 500 1 \
+        "${opts[@]}" --gamma 20
 done
 
 finish

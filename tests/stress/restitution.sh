@@ -99,16 +99,7 @@ ok $? "--restitution real --en 0.14, five start phases: restitution $LO .. $HI, 
 # ---- gases at both ends ----------------------------------------------------------
 A=$(calc "amplitude(3.5)")
 for en in 0.05 1; do
-    start=$(date +%s)
-    sim "gas$en" --L 4 --substrate sub.gfr --en "$en" --transient 0 --time 2 --every 1e-4
-    s=$?
-    sc=$(scan "gas$en" "$A" 0.754 "$(calc "overlap_bound(300)")")
-    vmax=$(get vmax "$sc")
-    overlaps_ok "gas$en" "$vmax" "$A" 3.5 1e-4
-    o=$?
-    [ $s -eq 0 ] && sane "$sc" && [ $o -eq 0 ]
-    ok $? "e_n $en: 16 grains over scatterers, Gamma 3.5, 2 s (exit $s, $(($(date +%s) - start)) s wall): $(get frames "$sc") frames verify, no NaN, heights above the floor $(fmt "$(get hmin "$sc")") .. $(fmt "$(get hmax "$sc")") cm inside the plates; $OVL"
-    [ $s -ne 0 ] && diag "gas$en.err"
+    gas_run "gas$en" "e_n $en: 16 grains over scatterers, Gamma 3.5" "$A" 3.5 300 2 --substrate sub.gfr --en "$en"
 done
 
 finish

@@ -97,6 +97,24 @@ overlaps_ok() {
     OVL="largest overlaps grain $ss, scatterer $sh, floor $sf, ceiling $sc sigma; bounds $(fmt "$bp") (pairs), $(fmt "$bw") (walls) from vmax $(fmt "$2") cm/s"
     cmp_le "$ss" "$bp" && cmp_le "$sh" "$bw" && cmp_le "$sf" "$bw" && cmp_le "$sc" "$bw"
 }
+# gas_run NAME WHAT AMPLITUDE GAMMA V TIME OPTIONS...: gransim --L 4
+# OPTIONS for TIME s from placement, frames every 1e-4 s; one assertion that
+# it exits 0, its stream is sane (scan's overlap allowance that of a
+# contact at V cm/s) and every largest overlap is within its bound; WHAT
+# begins the description
+gas_run() {
+    local name=$1 what=$2 a=$3 gamma=$4 v=$5 time=$6 s sc o start
+    shift 6
+    start=$(date +%s)
+    sim "$name" --L 4 "$@" --transient 0 --time "$time" --every 1e-4
+    s=$?
+    sc=$(scan "$name" "$a" 0.754 "$(calc "overlap_bound($v)")")
+    overlaps_ok "$name" "$(get vmax "$sc")" "$a" "$gamma" 1e-4
+    o=$?
+    [ $s -eq 0 ] && sane "$sc" && [ $o -eq 0 ]
+    ok $? "$what, $time s (exit $s, $(($(date +%s) - start)) s wall): $(get frames "$sc") frames verify, no NaN, heights above the floor $(fmt "$(get hmin "$sc")") .. $(fmt "$(get hmax "$sc")") cm inside the plates; $OVL"
+    [ $s -ne 0 ] && diag "$name.err"
+}
 # one_line NAME PATTERN: NAME.err holds exactly one 'gransim: ' line, which
 # matches PATTERN, and otherwise only the usage hint
 one_line() {
