@@ -41,7 +41,7 @@ static void heap_set(gs_sim *s, uint32_t p, uint32_t i, uint64_t key)
 {
     s->heap[p] = i;
     s->hkey[p] = key;
-    s->g[i].hpos = p;
+    s->hpos[i] = p;
 }
 
 static void heap_up(gs_sim *s, uint32_t p)
@@ -80,13 +80,13 @@ static void heap_push(gs_sim *s, uint32_t i)
 
 static void heap_remove(gs_sim *s, uint32_t i)
 {
-    uint32_t p = s->g[i].hpos, last = --s->nheap;
-    s->g[i].hpos = UINT32_MAX;
+    uint32_t p = s->hpos[i], last = --s->nheap;
+    s->hpos[i] = UINT32_MAX;
     if (p == last) return;
     heap_set(s, p, s->heap[last], s->hkey[last]);
     uint32_t e = s->heap[p];
     heap_down(s, p);
-    heap_up(s, s->g[e].hpos);
+    heap_up(s, s->hpos[e]);
 }
 
 /* ---- sleeping and waking -------------------------------------------------- */
@@ -264,12 +264,12 @@ static void correct_awake(gs_sim *s)
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
         size_t k0 = 3 * (size_t)i;
-        gs_correct_one(s, k0, hdt, im, iI, m->gravity, 1);
+        gs_correct_one(s, i, hdt, im, iI, m->gravity, 1);
         const double *a = &s->s.acc[k0], *w = &s->s.omega[k0];
         /* a NaN or an infinity anywhere makes the sum non-finite */
         if (!isfinite(a[0] + a[1] + a[2] + w[0] + w[1] + w[2]) && !s->fail.code)
             s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
-        double *f = &s->force[k0], *t = &s->torque[k0];
+        double *f = s->wk[i].force, *t = s->wk[i].torque;
         f[0] = f[1] = f[2] = t[0] = t[1] = t[2] = 0;
     }
 }
@@ -278,6 +278,39 @@ static int out_of_memory(gs_sim *s)
 {
     if (!s->fail.code) s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
     return s->fail.code;
+}
+
+/* Start loading what waking grain i will read: its record, state and lists
+ * (a hint: nothing changes).  In a large box they are far from the cache. */
+static void prefetch_grain(const gs_sim *s, uint32_t i)
+{
+#ifdef __GNUC__
+    size_t k0 = 3 * (size_t)i;
+    const double *st[] = {s->s.pos, s->s.vel, s->s.acc, s->s.omega, s->s.alpha};
+    __builtin_prefetch(&s->g[i]);
+    __builtin_prefetch(&s->wk[i]);
+    __builtin_prefetch(&s->wk[i].torque[2]);
+    for (size_t a = 0; a < sizeof st / sizeof *st; a++) {
+        __builtin_prefetch(st[a] + k0);
+        __builtin_prefetch(st[a] + k0 + 2);
+    }
+    const char *nb = (const char *)(s->nb + (size_t)i * s->nb_cap);
+    for (uint32_t b = 0; b < s->g[i].nb_count * sizeof(gs_pair_entry); b += 64) __builtin_prefetch(nb + b);
+    const char *sc = (const char *)(s->scat + (size_t)i * s->scat_cap);
+    for (uint32_t b = 0; b < s->g[i].scat_count * sizeof(gs_scat_entry); b += 64) __builtin_prefetch(sc + b);
+#else
+    (void)s, (void)i;
+#endif
+}
+
+/* Prefetch the sleepers under heap place p due by step `due`. */
+static void prefetch_due(const gs_sim *s, uint32_t p, uint64_t due)
+{
+    while (p < s->nheap && s->hkey[p] <= due) {
+        prefetch_grain(s, s->heap[p]);
+        prefetch_due(s, 2 * p + 1, due);
+        p = 2 * p + 2;
+    }
 }
 
 int gs_jump_step(gs_sim *s)
@@ -291,6 +324,8 @@ int gs_jump_step(gs_sim *s)
          * from the cache in a large box */
         if (gs_scat_stale(s, i)) gs_scat_prefetch(s, i);
     }
+    /* those due at the next step: their data has a step's time to arrive */
+    prefetch_due(s, 0, s->s.step + 2);
     s->s.step++;
     const gs_model *m = &s->m;
     double zf = 0, vzf = 0;
@@ -324,7 +359,7 @@ void gs_jump_restore(gs_sim *s)
 {
     s->nheap = s->nact = 0;
     for (uint32_t i = 0; i < s->s.n; i++) {
-        s->g[i].hpos = UINT32_MAX;
+        s->hpos[i] = UINT32_MAX;
         if (s->g[i].wake) heap_push(s, i);
         else s->act[s->nact++] = i;
     }

@@ -39,10 +39,9 @@ int gs_sim_init(gs_sim *s)
     if (!(s->skin > 0)) s->skin = (s->jump ? GS_SKIN_JUMP : GS_SKIN_STEP) * s->m.sigma;
     if (!s->jump) s->skin_scat = s->skin;
     else if (!(s->skin_scat > 0)) s->skin_scat = GS_SKIN_SCAT_JUMP * s->m.sigma;
-    s->force = xcalloc(3 * (size_t)n, sizeof(double), &bad);
-    s->torque = xcalloc(3 * (size_t)n, sizeof(double), &bad);
-    s->vstar = xcalloc(3 * (size_t)n, sizeof(double), &bad);
-    s->wstar = xcalloc(3 * (size_t)n, sizeof(double), &bad);
+    s->wk = aligned_alloc(64, ((n ? n : 1) * sizeof *s->wk + 63) / 64 * 64);
+    if (s->wk) memset(s->wk, 0, (n ? n : 1) * sizeof *s->wk);
+    else bad = 1;
     /* one record a cache line (gs_sim.h) */
     _Static_assert(sizeof(gs_grain) == 64, "gs_grain is one cache line");
     s->g = aligned_alloc(64, (n ? n : 1) * sizeof *s->g);
@@ -59,6 +58,7 @@ int gs_sim_init(gs_sim *s)
     s->busy = xcalloc(n, sizeof(uint32_t), &bad);
     s->act = xcalloc(n, sizeof(uint32_t), &bad);
     s->heap = xcalloc(n, sizeof(uint32_t), &bad);
+    s->hpos = xcalloc(n, sizeof(uint32_t), &bad);
     s->hkey = xcalloc(n, sizeof(uint64_t), &bad);
     s->view_pos = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->view_vel = xcalloc(3 * (size_t)n, sizeof(double), &bad);
@@ -96,10 +96,7 @@ int gs_sim_init(gs_sim *s)
 
 void gs_sim_free(gs_sim *s)
 {
-    free(s->force);
-    free(s->torque);
-    free(s->vstar);
-    free(s->wstar);
+    free(s->wk);
     free(s->g);
     free(s->eel);
     free(s->nb);
@@ -116,6 +113,7 @@ void gs_sim_free(gs_sim *s)
     free(s->busy);
     free(s->act);
     free(s->heap);
+    free(s->hpos);
     free(s->hkey);
     free(s->view_pos);
     free(s->view_vel);
@@ -153,8 +151,8 @@ void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
     double r = sqrt(r2), xi = m->sigma - r;
     if (r == 0) return; /* coincident centres: no normal; the overlap guard fires */
     double nrm[3] = {d[0] / r, d[1] / r, d[2] / r};
-    const double *vi = &s->vstar[3 * i], *vj = &s->vstar[3 * j];
-    const double *wi = &s->wstar[3 * i], *wj = &s->wstar[3 * j];
+    const double *vi = s->wk[i].vstar, *vj = s->wk[j].vstar;
+    const double *wi = s->wk[i].wstar, *wj = s->wk[j].wstar;
     double R = m->radius;
     /* v_rel = v_i - v_j - R (w_i + w_j) x n */
     double ws[3] = {wi[0] + wj[0], wi[1] + wj[1], wi[2] + wj[2]};
@@ -164,10 +162,10 @@ void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
     double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
     gs_contact(m, GS_SPHERE, xi, nrm, vrel, F, T);
     for (int c = 0; c < 3; c++) {
-        s->force[3 * i + c] += F[c];
-        s->force[3 * j + c] -= F[c];
-        s->torque[3 * i + c] += T[c];
-        s->torque[3 * j + c] += T[c];
+        s->wk[i].force[c] += F[c];
+        s->wk[j].force[c] -= F[c];
+        s->wk[i].torque[c] += T[c];
+        s->wk[j].torque[c] += T[c];
     }
     note(s, GS_SPHERE, xi, i, j);
 }
@@ -189,8 +187,8 @@ static void grain_pairs(gs_sim *s)
 void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
 {
     const gs_model *m = &s->m;
-    const double *x = &s->s.pos[3 * i], *v = &s->vstar[3 * i], *w = &s->wstar[3 * i];
-    double *F = &s->force[3 * i], *T = &s->torque[3 * i];
+    const double *x = &s->s.pos[3 * i], *v = s->wk[i].vstar, *w = s->wk[i].wstar;
+    double *F = s->wk[i].force, *T = s->wk[i].torque;
     double R = m->radius;
     double h = x[2] - zf; /* height above the floor plane */
     if (h < R) {
@@ -264,19 +262,21 @@ int gs_sim_prime(gs_sim *s)
 {
     uint32_t n = s->s.n;
     if (gs_sim_build_lists(s)) return -1;
-    memset(s->force, 0, 3 * (size_t)n * sizeof(double));
-    memset(s->torque, 0, 3 * (size_t)n * sizeof(double));
-    memcpy(s->vstar, s->s.vel, 3 * (size_t)n * sizeof(double));
-    memcpy(s->wstar, s->s.omega, 3 * (size_t)n * sizeof(double));
+    for (uint32_t i = 0; i < n; i++) {
+        memset(&s->wk[i], 0, sizeof s->wk[i]);
+        memcpy(s->wk[i].vstar, &s->s.vel[3 * (size_t)i], sizeof s->wk[i].vstar);
+        memcpy(s->wk[i].wstar, &s->s.omega[3 * (size_t)i], sizeof s->wk[i].wstar);
+    }
     forces(s, (double)s->s.step * s->m.dt);
     const gs_model *m = &s->m;
-    for (size_t k = 0; k < 3 * (size_t)n; k++) {
-        s->s.acc[k] = s->force[k] / m->mass;
-        s->s.alpha[k] = s->torque[k] / m->inertia;
-    }
+    for (uint32_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            s->s.acc[3 * (size_t)i + c] = s->wk[i].force[c] / m->mass;
+            s->s.alpha[3 * (size_t)i + c] = s->wk[i].torque[c] / m->inertia;
+        }
     for (uint32_t i = 0; i < n; i++) s->s.acc[3 * i + 2] -= m->gravity;
-    memset(s->force, 0, 3 * (size_t)n * sizeof(double));
-    memset(s->torque, 0, 3 * (size_t)n * sizeof(double));
+    for (uint32_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) s->wk[i].force[c] = s->wk[i].torque[c] = 0;
     s->all_busy = 1;
     if (s->jump) { /* everyone awake */
         for (uint32_t i = 0; i < n; i++) s->g[i].wake = 0;
@@ -294,22 +294,21 @@ int gs_sim_prime(gs_sim *s)
  * force code reads the same arrays through the struct. */
 static void move_predict(gs_sim *s)
 {
-    size_t m3 = 3 * (size_t)s->s.n;
+    uint32_t n = s->s.n;
+    size_t m3 = 3 * (size_t)n;
     double dt = s->m.dt, hdt2 = 0.5 * dt * dt;
-    double *restrict x = s->s.pos, *restrict vs = s->vstar;
+    double *restrict x = s->s.pos;
     const double *restrict v = s->s.vel, *restrict a = s->s.acc;
-    for (size_t k = 0; k < m3; k++) {
-        x[k] += v[k] * dt + a[k] * hdt2;
-        vs[k] = v[k] + a[k] * dt;
-    }
+    gs_work *restrict wk = s->wk;
+    for (size_t k = 0; k < m3; k++) x[k] += v[k] * dt + a[k] * hdt2;
+    for (uint32_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) wk[i].vstar[c] = v[3 * (size_t)i + c] + a[3 * (size_t)i + c] * dt;
     if (s->m.any_friction) {
-        double *restrict ws = s->wstar;
         const double *restrict w = s->s.omega, *restrict al = s->s.alpha;
-        if (s->all_busy) {
-            for (size_t k = 0; k < m3; k++) ws[k] = w[k] + al[k] * dt;
-        } else {
-            for (uint32_t q = 0; q < s->nbusy; q++)
-                for (size_t k = 3 * (size_t)s->busy[q], e = k + 3; k < e; k++) ws[k] = w[k] + al[k] * dt;
+        uint32_t nb = s->all_busy ? n : s->nbusy;
+        for (uint32_t q = 0; q < nb; q++) {
+            uint32_t i = s->all_busy ? q : s->busy[q];
+            for (int c = 0; c < 3; c++) wk[i].wstar[c] = w[3 * (size_t)i + c] + al[3 * (size_t)i + c] * dt;
         }
     }
 }
@@ -325,17 +324,18 @@ static void correct(gs_sim *s)
     uint32_t n = s->s.n;
     double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
     { /* restrict only within this loop: gs_correct_one reaches the same arrays */
-        double *restrict f = s->force, *restrict v = s->s.vel, *restrict a = s->s.acc;
+        const gs_work *restrict wk = s->wk;
+        double *restrict v = s->s.vel, *restrict a = s->s.acc;
         for (uint32_t i = 0; i < n; i++) {
             size_t k = 3 * (size_t)i + 2;
-            double an = f[k] * im - g;
+            double an = wk[i].force[2] * im - g;
             v[k] += (a[k] + an) * hdt;
             a[k] = an;
         }
     }
     int all = s->all_busy;
     uint32_t nb = all ? n : s->nbusy;
-    for (uint32_t q = 0; q < nb; q++) gs_correct_one(s, 3 * (size_t)(all ? q : s->busy[q]), hdt, im, iI, g, 0);
+    for (uint32_t q = 0; q < nb; q++) gs_correct_one(s, all ? q : s->busy[q], hdt, im, iI, g, 0);
     gs_clear_touched_forces(s);
     s->all_busy = 0;
 }
@@ -343,9 +343,9 @@ static void correct(gs_sim *s)
 void gs_clear_touched_forces(gs_sim *s)
 {
     for (uint32_t q = 0; q < s->ntouched; q++) {
-        size_t k0 = 3 * (size_t)s->tlist[q];
-        s->force[k0] = s->force[k0 + 1] = s->force[k0 + 2] = 0;
-        s->torque[k0] = s->torque[k0 + 1] = s->torque[k0 + 2] = 0;
+        gs_work *w = &s->wk[s->tlist[q]];
+        w->force[0] = w->force[1] = w->force[2] = 0;
+        w->torque[0] = w->torque[1] = w->torque[2] = 0;
     }
 }
 

@@ -73,13 +73,20 @@ typedef struct {
     double ref[2];               /* horizontal position where its pair list was made */
     double sref[2];              /* ... and its scatterer list */
     uint64_t wake, anchor;       /* jump: asleep until step wake (0: awake), in free flight from anchor */
-    uint32_t hpos;               /* jump: its place in the heap, UINT32_MAX if none */
     uint32_t scat_count, nb_count; /* the lengths of its lists */
     unsigned char touched;       /* this step */
     unsigned char sphere_touched; /* ... by another grain */
     unsigned char relies;        /* jump: its certificate assumed its free neighbours stay free */
     unsigned char mark;          /* scratch for one pass (busy, kept awake) */
 } gs_grain;
+
+/* A grain's step-internal vectors side by side (two cache lines): the
+ * predicted velocity and spin the contact law reads, and the force and
+ * torque it sums, which the correction reads. */
+typedef struct {
+    double vstar[3], wstar[3]; /* v + a dt, w + alpha dt */
+    double force[3], torque[3];
+} gs_work;
 
 typedef struct {
     gs_model m;
@@ -90,7 +97,7 @@ typedef struct {
     double skin;             /* pair lists, cm; 0 means the default */
     double skin_scat;        /* scatterer lists, cm; 0 means the default */
     /* work arrays */
-    double *force, *torque, *vstar, *wstar; /* 3 n */
+    gs_work *wk;                            /* n */
     gs_grain *g;                            /* n */
     double *eel;                            /* elastic energy of a touched grain's plate and scatterer contacts */
     /* Grains whose accelerations may differ from free flight's (0, 0, -g) and
@@ -128,7 +135,9 @@ typedef struct {
     uint32_t *act, nact;          /* in no particular order */
     uint64_t *cpair_key;          /* this step's touching pairs: i << 32 | place in i's list */
     size_t cpair_cap;
-    uint32_t *heap, nheap;        /* g[i].hpos: i's place in heap, UINT32_MAX if none */
+    uint32_t *heap, nheap;
+    uint32_t *hpos;               /* hpos[i]: i's place in heap, UINT32_MAX if none; apart from g,
+                                   * since sifting writes it for grains the step does not read */
     uint64_t *hkey;               /* wake step of heap[p] */
     double *view_pos, *view_vel;  /* gs_sim_view's output, 3 n each */
     /* cell grid over ref, for finding neighbours */

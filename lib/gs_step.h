@@ -16,42 +16,45 @@ void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e);
 static inline void gs_predict_one(gs_sim *s, uint32_t i)
 {
     double dt = s->m.dt, hdt2 = 0.5 * dt * dt;
-    double *x = s->s.pos, *vs = s->vstar;
-    const double *v = s->s.vel, *a = s->s.acc;
     size_t k0 = 3 * (size_t)i;
-    for (size_t k = k0; k < k0 + 3; k++) {
-        x[k] += v[k] * dt + a[k] * hdt2;
-        vs[k] = v[k] + a[k] * dt;
+    double *x = s->s.pos + k0, *vs = s->wk[i].vstar;
+    const double *v = s->s.vel + k0, *a = s->s.acc + k0;
+    for (int c = 0; c < 3; c++) {
+        x[c] += v[c] * dt + a[c] * hdt2;
+        vs[c] = v[c] + a[c] * dt;
     }
     if (s->m.any_friction) {
-        double *ws = s->wstar;
-        const double *w = s->s.omega, *al = s->s.alpha;
-        for (size_t k = k0; k < k0 + 3; k++) ws[k] = w[k] + al[k] * dt;
+        double *ws = s->wk[i].wstar;
+        const double *w = s->s.omega + k0, *al = s->s.alpha + k0;
+        for (int c = 0; c < 3; c++) ws[c] = w[c] + al[c] * dt;
     }
 }
-/* Correct grain k0/3 (MODEL.md "Integration"): v += (a + a_new) dt/2 and
+/* Correct grain i (MODEL.md "Integration"): v += (a + a_new) dt/2 and
  * a = a_new for x and y, for z too when with_z (a_new_z = F_z/m - g), and
  * for the spin when there is friction.  The plain step corrects z of every
  * grain in a loop of its own; the arithmetic is the same. */
-static inline void gs_correct_one(gs_sim *s, size_t k0, double hdt, double im, double iI, double g, int with_z)
+static inline void gs_correct_one(gs_sim *s, uint32_t i, double hdt, double im, double iI, double g, int with_z)
 {
-    double *f = s->force, *v = s->s.vel, *a = s->s.acc;
-    for (size_t k = k0; k < k0 + 2; k++) {
-        double an = f[k] * im;
-        v[k] += (a[k] + an) * hdt;
-        a[k] = an;
+    size_t k0 = 3 * (size_t)i;
+    const double *f = s->wk[i].force;
+    double *v = s->s.vel + k0, *a = s->s.acc + k0;
+    for (int c = 0; c < 2; c++) {
+        double an = f[c] * im;
+        v[c] += (a[c] + an) * hdt;
+        a[c] = an;
     }
     if (with_z) {
-        double an = f[k0 + 2] * im - g;
-        v[k0 + 2] += (a[k0 + 2] + an) * hdt;
-        a[k0 + 2] = an;
+        double an = f[2] * im - g;
+        v[2] += (a[2] + an) * hdt;
+        a[2] = an;
     }
     if (s->m.any_friction) {
-        double *w = s->s.omega, *al = s->s.alpha, *tq = s->torque;
-        for (size_t k = k0; k < k0 + 3; k++) {
-            double aln = tq[k] * iI;
-            w[k] += (al[k] + aln) * hdt;
-            al[k] = aln;
+        double *w = s->s.omega + k0, *al = s->s.alpha + k0;
+        const double *tq = s->wk[i].torque;
+        for (int c = 0; c < 3; c++) {
+            double aln = tq[c] * iI;
+            w[c] += (al[c] + aln) * hdt;
+            al[c] = aln;
         }
     }
 }
