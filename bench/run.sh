@@ -109,33 +109,47 @@ echo " plain grain-step costs; searched%: grain-steps the jump integrator steppe
 
 echo
 echo "== simulator: cost against size at phi 0.15, Gamma 3.5, e_n 0.36 (jump; 0.3 s after placement)"
-echo "(each size run 3 times, the sizes in turn; the fastest of the 3 kept: the machine is shared)"
-printf '%-5s %-7s %-8s %9s %9s %9s %10s %10s %12s\n' L N scatterers "ns" "vs L 16" "s/s" "max RSS MB" "rebuilds" "pair lists"
+echo "(about 25,000 grains at every size: (160/L)^2 realisations of the smaller boxes, seeds 1, 2, ...,"
+echo " so that each size averages over as many grains; each size run 3 times, the sizes in turn, the"
+echo " fastest of the 3 kept: the machine is shared)"
+printf '%-5s %-7s %-8s %-6s %9s %9s %11s %10s %12s\n' L N scatterers runs "ns" "vs L 16" "flights/g/s" "max RSS MB" "pair lists/g"
 for round in 1 2 3; do
     for L in 16 32 64 160; do
         n=$(awk -v l=$L 'BEGIN { printf "%d", 1680 * 0.15 * (l / 16)^2 + 0.5 }')
         ns=$(awk -v l=$L 'BEGIN { printf "%d", 4100 * (l / 16)^2 + 0.5 }')
+        runs=$(awk -v l=$L 'BEGIN { printf "%d", (160 / l)^2 }')
         [ -s "$D/sub-$L.gfr" ] || "$BIN/mksubstrate" --L "$L" --n "$ns" --seed 3 --quiet -o "$D/sub-$L.gfr"
-        /usr/bin/time -f 'rss %M' "$BIN/gransim" --L "$L" --substrate "$D/sub-$L.gfr" --n "$n" --transient 0.3 --time 0 \
-            --every 0.01 --seed 5 -o /dev/null >"$D/scale-$L-$round.err" 2>&1 || true
+        : >"$D/scale-$L-$round.err"
+        for seed in $(seq 1 "$runs"); do
+            /usr/bin/time -f 'rss %M' "$BIN/gransim" --L "$L" --substrate "$D/sub-$L.gfr" --n "$n" --transient 0.3 \
+                --time 0 --every 0.01 --seed "$seed" -o /dev/null >>"$D/scale-$L-$round.err" 2>&1 || true
+        done
     done
 done
 for L in 16 32 64 160; do
     n=$(awk -v l=$L 'BEGIN { printf "%d", 1680 * 0.15 * (l / 16)^2 + 0.5 }')
     ns=$(awk -v l=$L 'BEGIN { printf "%d", 4100 * (l / 16)^2 + 0.5 }')
-    # ns per grain-step of the fastest run, from its simulated s per wall s
-    # (4 digits) and the paper's dt, t_n/100
-    awk -v L="$L" -v n="$n" -v ns="$ns" -v ref="${ref:-}" -v dt=7.1e-7 '
-        /ns per grain-step/ { for (i = 1; i <= NF; i++) if ($i == "simulated") r = $(i - 1); if (r > best) best = r }
-        /neighbour lists built/ { b = $5; p = $(NF - 5) }
-        /^rss / { if ($2 / 1024 > m) m = $2 / 1024 }
-        END { c = 1e9 * dt / (best * n); printf "%-5s %-7s %-8s %9.3f %9s %9.4g %10.1f %10s %12s\n", L, n, ns, c,
-              ref == "" ? "1" : sprintf("%.2f", c / ref), 1 / best, m, b, p
-              print c > "/dev/stderr" }' "$D"/scale-$L-*.err 2>"$D/scale-$L.ns"
-    [ -n "${ref:-}" ] || ref=$(cat "$D/scale-$L.ns")
+    runs=$(awk -v l=$L 'BEGIN { printf "%d", (160 / l)^2 }')
+    # ns per grain-step of the fastest round: its wall time, the sum over its
+    # runs of 0.3 s over each run's simulated s per wall s (4 digits), over
+    # its grain-steps at the paper's dt, t_n/100
+    for round in 1 2 3; do
+        awk -v n="$n" -v runs="$runs" -v dt=7.1e-7 '
+            /ns per grain-step/ { for (i = 1; i <= NF; i++) if ($i == "simulated") wall += 0.3 / $(i - 1) }
+            /free flights in closed form/ { fl += $7 }
+            /rebuilt alone/ { for (i = 1; i <= NF; i++) if ($i == "pair") pl += $(i - 1) }
+            /^rss / { if ($2 / 1024 > m) m = $2 / 1024 }
+            END { printf "%.6f %.6g %.1f %.3g\n", 1e9 * wall / (runs * n * 0.3 / dt), fl / (runs * n * 0.3), m, pl / (runs * n) }' \
+            "$D/scale-$L-$round.err"
+    done | sort -n | head -1 >"$D/scale-$L.best"
+    read -r c fl m pl <"$D/scale-$L.best"
+    [ -n "${ref:-}" ] || ref=$c
+    printf '%-5s %-7s %-8s %-6s %9.3f %9s %11.0f %10.1f %12s\n' "$L" "$n" "$ns" "$runs" "$c" \
+        "$(awk -v c="$c" -v r="$ref" 'BEGIN { printf "%.2f", c / r }')" "$fl" "$m" "$pl"
 done
-echo "(ns: per grain-step; vs L 16: its ratio to L 16's; max RSS: the whole process, frames written every 0.01 s;"
-echo " rebuilds: lists built for every grain; pair lists: rebuilt for one grain)"
+echo "(ns: per grain-step; vs L 16: its ratio to L 16's; flights/g/s: free flights per grain per simulated"
+echo " second, the work a grain asks for; max RSS: the whole process, frames written every 0.01 s;"
+echo " pair lists/g: pair lists renewed for one grain, per grain)"
 
 echo
 echo "== simulator: the paper preset projected, and two realisations at once"
