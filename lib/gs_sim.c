@@ -183,9 +183,6 @@ static void grain_pairs(gs_sim *s)
     }
 }
 
-static void scat_contact(gs_sim *s, uint32_t i, const gs_scat_entry *e, const double *x, const double *v,
-                         const double *w, double h, double vzf, double *F, double *T);
-
 /* Contacts of grain i with the floor, the ceiling and the scatterers. */
 void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
 {
@@ -212,38 +209,17 @@ void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
     /* scatterers: a grain this low may touch those of its list */
     double rc2 = m->rc_scat * m->rc_scat;
     const gs_scat_entry *list = s->scat + (size_t)i * s->scat_cap;
-    /* Those touching first, without a branch per scatterer (which would be
-     * mispredicted: a grain touches a few of its ten or so), then their
-     * forces, in list order. */
-    enum { CHUNK = 32 };
-    uint32_t hit[CHUNK], cnt = s->g[i].scat_count;
-    for (uint32_t q0 = 0; q0 < cnt; q0 += CHUNK) {
-        uint32_t qe = cnt - q0 < CHUNK ? cnt : q0 + CHUNK, nh = 0;
-        for (uint32_t q = q0; q < qe; q++) {
-            double dx = x[0] - list[q].x, dy = x[1] - list[q].y;
-            hit[nh] = q;
-            nh += !(dx * dx + dy * dy + h * h >= rc2); /* a NaN counts as touching, as it would below */
-        }
-        for (uint32_t t = 0; t < nh; t++)
-            scat_contact(s, i, list + hit[t], x, v, w, h, vzf, F, T);
+    for (uint32_t q = 0; q < s->g[i].scat_count; q++) {
+        double d[3] = {x[0] - list[q].x, x[1] - list[q].y, h};
+        double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if (r2 >= rc2) continue;
+        double r = sqrt(r2), xi = m->rc_scat - r;
+        double n[3] = {d[0] / r, d[1] / r, d[2] / r};
+        double vrel[3] = {v[0] - R * (w[1] * n[2] - w[2] * n[1]), v[1] - R * (w[2] * n[0] - w[0] * n[2]),
+                          v[2] - R * (w[0] * n[1] - w[1] * n[0]) - vzf};
+        gs_contact(m, GS_SCATTERER, xi, n, vrel, F, T);
+        note(s, GS_SCATTERER, xi, i, list[q].k);
     }
-}
-
-/* The contact of grain i (at x, height h above the floor, predicted v and
- * w) with its listed scatterer e, which it touches. */
-static void scat_contact(gs_sim *s, uint32_t i, const gs_scat_entry *e, const double *x, const double *v,
-                         const double *w, double h, double vzf, double *F, double *T)
-{
-    const gs_model *m = &s->m;
-    double R = m->radius;
-    double d[3] = {x[0] - e->x, x[1] - e->y, h};
-    double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    double r = sqrt(r2), xi = m->rc_scat - r;
-    double n[3] = {d[0] / r, d[1] / r, d[2] / r};
-    double vrel[3] = {v[0] - R * (w[1] * n[2] - w[2] * n[1]), v[1] - R * (w[2] * n[0] - w[0] * n[2]),
-                      v[2] - R * (w[0] * n[1] - w[1] * n[0]) - vzf};
-    gs_contact(m, GS_SCATTERER, xi, n, vrel, F, T);
-    note(s, GS_SCATTERER, xi, i, e->k);
 }
 
 /* Forces and torques are zero except where the last step touched (correct()
