@@ -17,7 +17,7 @@ D=$2
 mkdir -p "$D"
 [ -s "$D/sub.gfr" ] || "$BIN/mksubstrate" --seed 11 --quiet -o "$D/sub.gfr"
 cost() { # N GAMMA EN: ns per grain-step
-    "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --gamma "$2" --en "$3" --transient 1 --time 0 --every 0.01 \
+    ${PIN:-} "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --gamma "$2" --en "$3" --transient 1 --time 0 --every 0.01 \
         --seed 7 -o /dev/null 2>&1 | awk '/ns per grain-step/ { for (i = 1; i <= NF; i++) if ($i == "ns") print $(i - 1) }'
 }
 printf '%-6s %-5s %12s %12s\n' Gamma e_n "ns (N 252)" "ns (N 588)"

@@ -18,6 +18,15 @@ D=$BB/data
 echo "== machine"
 echo "$(uname -srm); $(nproc) cores; $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 echo "$(date -u '+%Y-%m-%d %H:%M UTC'); load: $(cut -d' ' -f1-3 /proc/loadavg)"
+# Runs timed one at a time are pinned to the last CPU: the cores of a shared
+# machine need not run equally fast, and a run that moves between them
+# would mix their speeds into the ratios.
+PIN=
+if command -v taskset >/dev/null 2>&1 && [ "$(nproc)" -gt 1 ] && taskset -c $(($(nproc) - 1)) true 2>/dev/null; then
+    PIN="taskset -c $(($(nproc) - 1))"
+    echo "single-core timings pinned to CPU $(($(nproc) - 1))"
+fi
+export PIN
 
 # A realistic trajectory: the paper's scene (L 16, 4100 scatterers, phi 0.15,
 # Gamma 3.5, e_n 0.36), 1 s transient then 3 s recorded every 0.01 s, stored
@@ -72,7 +81,7 @@ best() { # the line of stdin whose field 2 is least
     sort -g -k2,2 | head -n 1
 }
 sim() { # N INTEGRATOR: "ns-per-grain-step wall-s-per-sim-s contact% searched%"
-    "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --transient 1 --time 0 --every 0.01 --seed 5 \
+    $PIN "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --transient 1 --time 0 --every 0.01 --seed 5 \
         --integrator "$2" -o /dev/null 2>&1 |
         awk '/ns per grain-step/ { for (i = 1; i <= NF; i++) { if ($i == "ns") ns = $(i - 1); if ($i == "simulated") r = $(i - 1) } }
              /with a contact/ { c = $6; s = $(NF - 1) }
@@ -87,7 +96,7 @@ for pair in "0.15 252" "0.35 588"; do
             echo "$(sim "$n" $integ)" >>"$D/sim-$integ"
         done
         if command -v lmp >/dev/null 2>&1; then
-            sh "$HERE/lammps/run.sh" -n -s 5 phi="$phi" ttrans=0.1 trec=0.01 tdump=0.01 2>&1 |
+            $PIN sh "$HERE/lammps/run.sh" -n -s 5 phi="$phi" ttrans=0.1 trec=0.01 tdump=0.01 2>&1 |
                 awk '/^run.sh: transient/ { for (i = 1; i <= NF; i++) if ($i == "wall" && $(i + 1) == "s") w = $(i - 1) } END { print "-", w }' >>"$D/sim-lammps"
         fi
     done
@@ -121,7 +130,7 @@ for round in 1 2 3; do
         [ -s "$D/sub-$L.gfr" ] || "$BIN/mksubstrate" --L "$L" --n "$ns" --seed 3 --quiet -o "$D/sub-$L.gfr"
         : >"$D/scale-$L-$round.err"
         for seed in $(seq 1 "$runs"); do
-            /usr/bin/time -f 'rss %M' "$BIN/gransim" --L "$L" --substrate "$D/sub-$L.gfr" --n "$n" --transient 0.3 \
+            $PIN /usr/bin/time -f 'rss %M' "$BIN/gransim" --L "$L" --substrate "$D/sub-$L.gfr" --n "$n" --transient 0.3 \
                 --time 0 --every 0.01 --seed "$seed" -o /dev/null >>"$D/scale-$L-$round.err" 2>&1 || true
         done
     done
