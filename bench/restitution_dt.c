@@ -28,28 +28,28 @@ static void collide(double en, double dt, double phase, double *e, double *dur)
     for (int k = 0; k < GS_NTYPES; k++) m->en[k] = en, m->mu[k] = 0;
     gs_model_derive(m);
     s.s.n = 2;
-    double *buf = calloc(30, sizeof(double));
-    s.s.pos = buf, s.s.vel = buf + 6, s.s.omega = buf + 12, s.s.acc = buf + 18, s.s.alpha = buf + 24;
+    gs_body body[2] = {{{0}, {0}, {0}}, {{0}, {0}, {0}}};
+    gs_spin spin[2] = {{{0}, {0}}, {{0}, {0}}};
+    s.s.b = body, s.s.w = spin;
     double v = 50; /* cm/s each, head on along x */
     /* start apart so that first contact falls at the given fraction of a step */
     double gap0 = 2 * v * dt * (10 + phase);
-    s.s.pos[0] = 5, s.s.pos[1] = 5, s.s.pos[2] = 5;
-    s.s.pos[3] = 5 + m->sigma + gap0, s.s.pos[4] = 5, s.s.pos[5] = 5;
-    s.s.vel[0] = v, s.s.vel[3] = -v;
+    body[0].pos[0] = 5, body[0].pos[1] = 5, body[0].pos[2] = 5;
+    body[1].pos[0] = 5 + m->sigma + gap0, body[1].pos[1] = 5, body[1].pos[2] = 5;
+    body[0].vel[0] = v, body[1].vel[0] = -v;
     s.max_overlap_frac = 0.5;
     gs_sim_init(&s);
     gs_sim_prime(&s);
     long in_contact = 0;
     for (long k = 0; k < 100000; k++) {
         gs_sim_step(&s);
-        double d = s.s.pos[3] - s.s.pos[0];
+        double d = body[1].pos[0] - body[0].pos[0];
         if (d < m->sigma) in_contact++;
         else if (in_contact) break;
     }
-    *e = (s.s.vel[3] - s.s.vel[0]) / (2 * v);
+    *e = (body[1].vel[0] - body[0].vel[0]) / (2 * v);
     *dur = (double)in_contact * dt;
     gs_sim_free(&s);
-    free(buf);
 }
 
 int main(int argc, char **argv)

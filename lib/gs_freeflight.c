@@ -57,7 +57,7 @@ static double floor_gap_time(double gap, double closing_lab, double g, double cl
 double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
 {
     const gs_model *m = &s->m;
-    const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
+    const double *x = s->s.b[i].pos, *v = s->s.b[i].vel;
     double aw = m->amplitude * m->w, aw2 = aw * m->w, g = m->gravity, G = g + aw2;
     double eps = slack(m);
     double h = x[2] - zf, uz = v[2] - vzf; /* height and vertical speed relative to the floor */
@@ -131,7 +131,7 @@ static double free_pair_time(double gap, const double d[3], double r, const doub
 
 double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
 {
-    const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
+    const double *x = s->s.b[i].pos, *v = s->s.b[i].vel;
     double t = gs_wall_free_time(s, i, zf, vzf);
     const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
     for (uint32_t q = 0; q < s->g[i].nb_count && t > 0; q++) {
@@ -157,7 +157,7 @@ double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
 static double energy_free_time(const gs_sim *s, double gap, double speed_i, uint32_t j, const double *vj, double vzf)
 {
     const gs_model *m = &s->m;
-    const double *wj = &s->s.omega[3 * (size_t)j];
+    const double *wj = s->s.w[j].omega;
     double uz = vj[2] - vzf;
     double e2 = vj[0] * vj[0] + vj[1] * vj[1] + uz * uz +
                 m->inertia / m->mass * (wj[0] * wj[0] + wj[1] * wj[1] + wj[2] * wj[2]);
@@ -174,7 +174,7 @@ static double energy_free_time(const gs_sim *s, double gap, double speed_i, uint
 
 double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int *relies)
 {
-    const double *x = &s->s.pos[3 * i], *v = &s->s.vel[3 * i];
+    const double *x = s->s.b[i].pos, *v = s->s.b[i].vel;
     double tw = gs_wall_free_time(s, i, zf, vzf), tx = tw, te = tw;
     double speed_i = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;

@@ -96,8 +96,8 @@ static void wake(gs_sim *s, uint32_t i, uint64_t step)
 {
     double x[3], v[3];
     gs_flight(s, i, step, x, v);
-    memcpy(&s->s.pos[3 * (size_t)i], x, sizeof x);
-    memcpy(&s->s.vel[3 * (size_t)i], v, sizeof v);
+    memcpy(s->s.b[i].pos, x, sizeof x);
+    memcpy(s->s.b[i].vel, v, sizeof v);
     s->g[i].wake = 0;
     s->act[s->nact++] = i;
 }
@@ -136,7 +136,7 @@ static int cmp_u64(const void *a, const void *b)
  * awake list: a fixed order. */
 static int awake_pairs(gs_sim *s)
 {
-    const double *x = s->s.pos;
+    const gs_body *b = s->s.b;
     double sg2 = s->m.sigma * s->m.sigma;
     size_t nc = 0;
     for (uint32_t q = 0; q < s->nact; q++) {
@@ -146,8 +146,9 @@ static int awake_pairs(gs_sim *s)
             const gs_pair_entry *e = &list[p];
             uint32_t j = e->j;
             if (j < i || s->g[j].wake) continue; /* each pair once; a sleeper touches nothing */
-            double d0 = x[3 * i] - x[3 * j] - e->ox, d1 = x[3 * i + 1] - x[3 * j + 1] - e->oy;
-            double d2 = x[3 * i + 2] - x[3 * j + 2];
+            const double *xi = b[i].pos, *xj = b[j].pos;
+            double d0 = xi[0] - xj[0] - e->ox, d1 = xi[1] - xj[1] - e->oy;
+            double d2 = xi[2] - xj[2];
             if (d0 * d0 + d1 * d1 + d2 * d2 >= sg2) continue;
             if (nc == s->cpair_cap) {
                 size_t cap = 2 * nc + 64;
@@ -172,7 +173,7 @@ static int awake_pairs(gs_sim *s)
  * from where the lists were built: the root of |p + v t| = r. */
 static double skin_time(const gs_sim *s, uint32_t i)
 {
-    const double *x = &s->s.pos[3 * (size_t)i], *v = &s->s.vel[3 * (size_t)i];
+    const double *x = s->s.b[i].pos, *v = s->s.b[i].vel;
     double px = x[0] - s->g[i].ref[0], py = x[1] - s->g[i].ref[1];
     double r = 0.5 * s->skin * (1 - 1e-9);
     double vv = v[0] * v[0] + v[1] * v[1], pv = px * v[0] + py * v[1], c = px * px + py * py - r * r;
@@ -263,9 +264,8 @@ static void correct_awake(gs_sim *s)
     double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia;
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
-        size_t k0 = 3 * (size_t)i;
         gs_correct_one(s, i, hdt, im, iI, m->gravity, 1);
-        const double *a = &s->s.acc[k0], *w = &s->s.omega[k0];
+        const double *a = s->s.b[i].acc, *w = s->s.w[i].omega;
         /* a NaN or an infinity anywhere makes the sum non-finite */
         if (!isfinite(a[0] + a[1] + a[2] + w[0] + w[1] + w[2]) && !s->fail.code)
             s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
@@ -285,15 +285,13 @@ static int out_of_memory(gs_sim *s)
 static void prefetch_grain(const gs_sim *s, uint32_t i)
 {
 #ifdef __GNUC__
-    size_t k0 = 3 * (size_t)i;
-    const double *st[] = {s->s.pos, s->s.vel, s->s.acc, s->s.omega, s->s.alpha};
     __builtin_prefetch(&s->g[i]);
     __builtin_prefetch(&s->wk[i]);
     __builtin_prefetch(&s->wk[i].torque[2]);
-    for (size_t a = 0; a < sizeof st / sizeof *st; a++) {
-        __builtin_prefetch(st[a] + k0);
-        __builtin_prefetch(st[a] + k0 + 2);
-    }
+    __builtin_prefetch(s->s.b[i].pos);
+    __builtin_prefetch(&s->s.b[i].acc[2]);
+    __builtin_prefetch(s->s.w[i].omega);
+    __builtin_prefetch(&s->s.w[i].alpha[2]);
     const char *nb = (const char *)(s->nb + (size_t)i * s->nb_cap);
     for (uint32_t b = 0; b < s->g[i].nb_count * sizeof(gs_pair_entry); b += 64) __builtin_prefetch(nb + b);
     const char *sc = (const char *)(s->scat + (size_t)i * s->scat_cap);

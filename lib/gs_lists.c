@@ -170,8 +170,8 @@ int gs_pair_refresh(gs_sim *s, uint32_t i)
     uint32_t cap = s->nb_cap, n_old = s->g[i].nb_count;
     gs_pair_entry *old = s->nb_scratch, *now = s->nb_scratch + cap;
     memcpy(old, s->nb + (size_t)i * cap, n_old * sizeof *old);
-    s->g[i].ref[0] = s->s.pos[3 * i];
-    s->g[i].ref[1] = s->s.pos[3 * i + 1];
+    s->g[i].ref[0] = s->s.b[i].pos[0];
+    s->g[i].ref[1] = s->s.b[i].pos[1];
     if (s->nc) {
         cell_remove(s, i);
         cell_insert(s, i);
@@ -247,7 +247,7 @@ void gs_scat_prefetch(const gs_sim *s, uint32_t i)
     double L = s->m.L;
     int ns = s->ns;
     if (!s->s.nsub || ns < 3) return;
-    int cx = gs_cell_of(s->s.pos[3 * i], L, s->scell, ns), cy = gs_cell_of(s->s.pos[3 * i + 1], L, s->scell, ns);
+    int cx = gs_cell_of(s->s.b[i].pos[0], L, s->scell, ns), cy = gs_cell_of(s->s.b[i].pos[1], L, s->scell, ns);
     for (int dy = -1; dy <= 1; dy++) {
         size_t g = (size_t)((cy + dy + ns) % ns) * ns + (size_t)((cx - 1 + ns) % ns);
         const char *p = (const char *)&s->sgrid[s->sgrid_start[g]];
@@ -282,8 +282,8 @@ static int build_scat_all(gs_sim *s)
 
 int gs_scat_refresh(gs_sim *s, uint32_t i)
 {
-    s->g[i].sref[0] = s->s.pos[3 * i];
-    s->g[i].sref[1] = s->s.pos[3 * i + 1];
+    s->g[i].sref[0] = s->s.b[i].pos[0];
+    s->g[i].sref[1] = s->s.b[i].pos[1];
     s->scat_refreshes++;
     return build_scat_one(s, i) && build_scat_all(s) ? -1 : 0;
 }
@@ -306,8 +306,8 @@ int gs_sim_build_lists(gs_sim *s)
 {
     uint32_t n = s->s.n;
     for (uint32_t i = 0; i < n; i++) {
-        s->g[i].ref[0] = s->g[i].sref[0] = s->s.pos[3 * i];
-        s->g[i].ref[1] = s->g[i].sref[1] = s->s.pos[3 * i + 1];
+        s->g[i].ref[0] = s->g[i].sref[0] = s->s.b[i].pos[0];
+        s->g[i].ref[1] = s->g[i].sref[1] = s->s.b[i].pos[1];
     }
     if (gs_sim_restore_lists(s)) return -1;
     /* new lists: every certificate was made against the old ones */

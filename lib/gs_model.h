@@ -97,10 +97,21 @@ void gs_clamped_restitution(double tn, double en, double *e_real, double *durati
  * gransim(1)). */
 double gs_nominal_for_real(double tn, double e_real);
 
+/* One grain's state in two records: a step reads each whole for each grain
+ * it moves (two lines or three, where five arrays took up to ten).  The
+ * spin is apart because only grains near a contact need it each step. */
+typedef struct {
+    double pos[3], vel[3]; /* position unwrapped */
+    double acc[3];         /* acceleration at the current time */
+} gs_body;
+typedef struct {
+    double omega[3], alpha[3]; /* spin, and its acceleration at the current time */
+} gs_spin;
+
 typedef struct {
     uint32_t n;
-    double *pos, *vel, *omega;  /* 3 n each; positions unwrapped */
-    double *acc, *alpha;        /* accelerations at the current time */
+    gs_body *b;                 /* n */
+    gs_spin *w;                 /* n */
     uint64_t step;              /* time = step * dt */
     uint32_t nsub;
     double *sub;                /* 2 nsub scatterer centres, floor frame */

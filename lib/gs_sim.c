@@ -62,6 +62,7 @@ int gs_sim_init(gs_sim *s)
     s->hkey = xcalloc(n, sizeof(uint64_t), &bad);
     s->view_pos = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->view_vel = xcalloc(3 * (size_t)n, sizeof(double), &bad);
+    s->view_omega = xcalloc(3 * (size_t)n, sizeof(double), &bad);
     s->all_busy = 1;
     /* Grain cells at least as wide as the list range sigma + skin; with
      * fewer than 3 per side the stencil would see a cell twice: all pairs. */
@@ -117,6 +118,7 @@ void gs_sim_free(gs_sim *s)
     free(s->hkey);
     free(s->view_pos);
     free(s->view_vel);
+    free(s->view_omega);
     free(s->sgrid_start);
     free(s->sgrid);
     free(s->cpair_key);
@@ -143,9 +145,9 @@ static int note(gs_sim *s, int type, double xi, uint32_t i, uint32_t j)
 void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
 {
     const gs_model *m = &s->m;
-    const double *x = s->s.pos;
     uint32_t j = e->j;
-    double d[3] = {x[3 * i] - x[3 * j] - e->ox, x[3 * i + 1] - x[3 * j + 1] - e->oy, x[3 * i + 2] - x[3 * j + 2]};
+    const double *pi = s->s.b[i].pos, *pj = s->s.b[j].pos;
+    double d[3] = {pi[0] - pj[0] - e->ox, pi[1] - pj[1] - e->oy, pi[2] - pj[2]};
     double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     if (r2 >= m->sigma * m->sigma) return;
     double r = sqrt(r2), xi = m->sigma - r;
@@ -187,7 +189,7 @@ static void grain_pairs(gs_sim *s)
 void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
 {
     const gs_model *m = &s->m;
-    const double *x = &s->s.pos[3 * i], *v = s->wk[i].vstar, *w = s->wk[i].wstar;
+    const double *x = s->s.b[i].pos, *v = s->wk[i].vstar, *w = s->wk[i].wstar;
     double *F = s->wk[i].force, *T = s->wk[i].torque;
     double R = m->radius;
     double h = x[2] - zf; /* height above the floor plane */
@@ -232,7 +234,7 @@ void gs_touched_reset(gs_sim *s)
     s->ntouched = 0;
 }
 
-/* Forces and torques at time t from positions s->s.pos and predicted
+/* Forces and torques at time t from positions s->s.b[].pos and predicted
  * velocities vstar, wstar. */
 static void forces(gs_sim *s, double t)
 {
@@ -264,17 +266,17 @@ int gs_sim_prime(gs_sim *s)
     if (gs_sim_build_lists(s)) return -1;
     for (uint32_t i = 0; i < n; i++) {
         memset(&s->wk[i], 0, sizeof s->wk[i]);
-        memcpy(s->wk[i].vstar, &s->s.vel[3 * (size_t)i], sizeof s->wk[i].vstar);
-        memcpy(s->wk[i].wstar, &s->s.omega[3 * (size_t)i], sizeof s->wk[i].wstar);
+        memcpy(s->wk[i].vstar, s->s.b[i].vel, sizeof s->wk[i].vstar);
+        memcpy(s->wk[i].wstar, s->s.w[i].omega, sizeof s->wk[i].wstar);
     }
     forces(s, (double)s->s.step * s->m.dt);
     const gs_model *m = &s->m;
     for (uint32_t i = 0; i < n; i++)
         for (int c = 0; c < 3; c++) {
-            s->s.acc[3 * (size_t)i + c] = s->wk[i].force[c] / m->mass;
-            s->s.alpha[3 * (size_t)i + c] = s->wk[i].torque[c] / m->inertia;
+            s->s.b[i].acc[c] = s->wk[i].force[c] / m->mass;
+            s->s.w[i].alpha[c] = s->wk[i].torque[c] / m->inertia;
         }
-    for (uint32_t i = 0; i < n; i++) s->s.acc[3 * i + 2] -= m->gravity;
+    for (uint32_t i = 0; i < n; i++) s->s.b[i].acc[2] -= m->gravity;
     for (uint32_t i = 0; i < n; i++)
         for (int c = 0; c < 3; c++) s->wk[i].force[c] = s->wk[i].torque[c] = 0;
     s->all_busy = 1;
@@ -288,27 +290,27 @@ int gs_sim_prime(gs_sim *s)
 }
 
 /* Move and predict (MODEL.md "Integration"): positions and predicted
- * velocities flat over all 3 n values; predicted spins only where the spin
+ * velocities of every grain; predicted spins only where the spin
  * acceleration may be non-zero (the busy grains of the last step; elsewhere
  * w* = w already).  The restrict pointers live only inside these loops: the
  * force code reads the same arrays through the struct. */
 static void move_predict(gs_sim *s)
 {
     uint32_t n = s->s.n;
-    size_t m3 = 3 * (size_t)n;
     double dt = s->m.dt, hdt2 = 0.5 * dt * dt;
-    double *restrict x = s->s.pos;
-    const double *restrict v = s->s.vel, *restrict a = s->s.acc;
+    gs_body *restrict b = s->s.b;
     gs_work *restrict wk = s->wk;
-    for (size_t k = 0; k < m3; k++) x[k] += v[k] * dt + a[k] * hdt2;
     for (uint32_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++) wk[i].vstar[c] = v[3 * (size_t)i + c] + a[3 * (size_t)i + c] * dt;
+        for (int c = 0; c < 3; c++) {
+            b[i].pos[c] += b[i].vel[c] * dt + b[i].acc[c] * hdt2;
+            wk[i].vstar[c] = b[i].vel[c] + b[i].acc[c] * dt;
+        }
     if (s->m.any_friction) {
-        const double *restrict w = s->s.omega, *restrict al = s->s.alpha;
         uint32_t nb = s->all_busy ? n : s->nbusy;
         for (uint32_t q = 0; q < nb; q++) {
             uint32_t i = s->all_busy ? q : s->busy[q];
-            for (int c = 0; c < 3; c++) wk[i].wstar[c] = w[3 * (size_t)i + c] + al[3 * (size_t)i + c] * dt;
+            const gs_spin *w = &s->s.w[i];
+            for (int c = 0; c < 3; c++) wk[i].wstar[c] = w->omega[c] + w->alpha[c] * dt;
         }
     }
 }
@@ -325,12 +327,12 @@ static void correct(gs_sim *s)
     double hdt = 0.5 * m->dt, im = 1 / m->mass, iI = 1 / m->inertia, g = m->gravity;
     { /* restrict only within this loop: gs_correct_one reaches the same arrays */
         const gs_work *restrict wk = s->wk;
-        double *restrict v = s->s.vel, *restrict a = s->s.acc;
+        gs_body *restrict b = s->s.b;
         for (uint32_t i = 0; i < n; i++) {
-            size_t k = 3 * (size_t)i + 2;
+            double *v = b[i].vel, *a = b[i].acc;
             double an = wk[i].force[2] * im - g;
-            v[k] += (a[k] + an) * hdt;
-            a[k] = an;
+            v[2] += (a[2] + an) * hdt;
+            a[2] = an;
         }
     }
     int all = s->all_busy;
@@ -352,12 +354,12 @@ void gs_clear_touched_forces(gs_sim *s)
 /* Only a contact can make a force non-finite: check the touched grains. */
 void gs_check_finite(gs_sim *s)
 {
-    const double *a = s->s.acc, *w = s->s.omega;
     for (uint32_t q = 0; q < s->ntouched && !s->fail.code; q++) {
         uint32_t i = s->tlist[q];
+        const double *a = s->s.b[i].acc, *w = s->s.w[i].omega;
         /* a NaN or an infinity anywhere makes the sum non-finite (finite
          * values this large, 1e308, would be as wrong) */
-        double sum = a[3 * i] + a[3 * i + 1] + a[3 * i + 2] + w[3 * i] + w[3 * i + 1] + w[3 * i + 2];
+        double sum = a[0] + a[1] + a[2] + w[0] + w[1] + w[2];
         if (!isfinite(sum))
             s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
     }
@@ -380,27 +382,26 @@ int gs_sim_step(gs_sim *s)
     return s->fail.code;
 }
 
-void gs_sim_view(gs_sim *s, const double **pos, const double **vel)
+void gs_sim_view(gs_sim *s, const double **pos, const double **vel, const double **omega)
 {
     uint32_t n = s->s.n;
-    if (!s->jump || s->nheap == 0) {
-        *pos = s->s.pos;
-        *vel = s->s.vel;
-        return;
+    for (uint32_t i = 0; i < n; i++) {
+        gs_current(s, i, &s->view_pos[3 * (size_t)i], &s->view_vel[3 * (size_t)i]);
+        memcpy(&s->view_omega[3 * (size_t)i], s->s.w[i].omega, sizeof s->s.w[i].omega);
     }
-    for (uint32_t i = 0; i < n; i++) gs_current(s, i, &s->view_pos[3 * (size_t)i], &s->view_vel[3 * (size_t)i]);
     *pos = s->view_pos;
     *vel = s->view_vel;
+    if (omega) *omega = s->view_omega;
 }
 
 double gs_sim_energy(gs_sim *s)
 {
     const gs_model *m = &s->m;
-    const double *pos, *vel;
-    gs_sim_view(s, &pos, &vel);
+    const double *pos, *vel, *omega;
+    gs_sim_view(s, &pos, &vel, &omega);
     double e = 0;
     for (uint32_t i = 0; i < s->s.n; i++) {
-        const double *v = &vel[3 * i], *w = &s->s.omega[3 * i];
+        const double *v = &vel[3 * i], *w = &omega[3 * i];
         e += 0.5 * m->mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         e += 0.5 * m->inertia * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
         e += m->mass * m->gravity * pos[3 * i + 2];

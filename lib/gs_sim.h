@@ -139,7 +139,7 @@ typedef struct {
     uint32_t *hpos;               /* hpos[i]: i's place in heap, UINT32_MAX if none; apart from g,
                                    * since sifting writes it for grains the step does not read */
     uint64_t *hkey;               /* wake step of heap[p] */
-    double *view_pos, *view_vel;  /* gs_sim_view's output, 3 n each */
+    double *view_pos, *view_vel, *view_omega; /* gs_sim_view's output, 3 n each */
     /* cell grid over ref, for finding neighbours */
     int nc;                       /* cells per side, 0 = all pairs */
     double cell;
@@ -174,10 +174,10 @@ int gs_jump_step(gs_sim *s);
 /* Rebuild the jump integrator's queue and awake list from each grain's wake
  * step (after a checkpoint was restored). */
 void gs_jump_restore(gs_sim *s);
-/* Positions and velocities of every grain at the current step, sleepers
- * included (spins are s->s.omega: constant in free flight).  The arrays stay
- * valid until the next step or call. */
-void gs_sim_view(gs_sim *s, const double **pos, const double **vel);
+/* Positions, velocities and (omega not NULL) spins of every grain at the
+ * current step, sleepers included, as arrays of 3 n.  They stay valid until
+ * the next step or call. */
+void gs_sim_view(gs_sim *s, const double **pos, const double **vel, const double **omega);
 /* Rebuild the neighbour lists from the positions saved at their last build
  * (s->ref), as they were then: a resumed jump run must go on with the same
  * lists, since its rounding depends on when they are rebuilt.  0, or -1. */

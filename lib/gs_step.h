@@ -16,16 +16,16 @@ void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e);
 static inline void gs_predict_one(gs_sim *s, uint32_t i)
 {
     double dt = s->m.dt, hdt2 = 0.5 * dt * dt;
-    size_t k0 = 3 * (size_t)i;
-    double *x = s->s.pos + k0, *vs = s->wk[i].vstar;
-    const double *v = s->s.vel + k0, *a = s->s.acc + k0;
+    gs_body *b = &s->s.b[i];
+    double *x = b->pos, *vs = s->wk[i].vstar;
+    const double *v = b->vel, *a = b->acc;
     for (int c = 0; c < 3; c++) {
         x[c] += v[c] * dt + a[c] * hdt2;
         vs[c] = v[c] + a[c] * dt;
     }
     if (s->m.any_friction) {
         double *ws = s->wk[i].wstar;
-        const double *w = s->s.omega + k0, *al = s->s.alpha + k0;
+        const double *w = s->s.w[i].omega, *al = s->s.w[i].alpha;
         for (int c = 0; c < 3; c++) ws[c] = w[c] + al[c] * dt;
     }
 }
@@ -35,9 +35,9 @@ static inline void gs_predict_one(gs_sim *s, uint32_t i)
  * grain in a loop of its own; the arithmetic is the same. */
 static inline void gs_correct_one(gs_sim *s, uint32_t i, double hdt, double im, double iI, double g, int with_z)
 {
-    size_t k0 = 3 * (size_t)i;
+    gs_body *b = &s->s.b[i];
     const double *f = s->wk[i].force;
-    double *v = s->s.vel + k0, *a = s->s.acc + k0;
+    double *v = b->vel, *a = b->acc;
     for (int c = 0; c < 2; c++) {
         double an = f[c] * im;
         v[c] += (a[c] + an) * hdt;
@@ -49,7 +49,7 @@ static inline void gs_correct_one(gs_sim *s, uint32_t i, double hdt, double im, 
         a[2] = an;
     }
     if (s->m.any_friction) {
-        double *w = s->s.omega + k0, *al = s->s.alpha + k0;
+        double *w = s->s.w[i].omega, *al = s->s.w[i].alpha;
         const double *tq = s->wk[i].torque;
         for (int c = 0; c < 3; c++) {
             double aln = tq[c] * iI;
@@ -114,7 +114,7 @@ static inline int gs_cell_of(double x, double L, double w, int n)
 /* Squared horizontal distance of grain i from ref. */
 static inline double gs_moved2(const gs_sim *s, uint32_t i, const double ref[2])
 {
-    double dx = s->s.pos[3 * i] - ref[0], dy = s->s.pos[3 * i + 1] - ref[1];
+    double dx = s->s.b[i].pos[0] - ref[0], dy = s->s.b[i].pos[1] - ref[1];
     return dx * dx + dy * dy;
 }
 /* Grain i has moved more than skin/2 from its pair list's ref, or (with
@@ -133,7 +133,7 @@ static inline int gs_scat_stale(const gs_sim *s, uint32_t i)
  * gravity alone, x0 + v0 tau + a tau^2 / 2 at tau = (step - anchor) dt. */
 static inline void gs_flight(const gs_sim *s, uint32_t i, uint64_t step, double x[3], double v[3])
 {
-    const double *x0 = &s->s.pos[3 * (size_t)i], *v0 = &s->s.vel[3 * (size_t)i];
+    const double *x0 = s->s.b[i].pos, *v0 = s->s.b[i].vel;
     double tau = (double)(step - s->g[i].anchor) * s->m.dt, g = s->m.gravity;
     x[0] = x0[0] + v0[0] * tau;
     x[1] = x0[1] + v0[1] * tau;
@@ -151,8 +151,8 @@ static inline void gs_current(const gs_sim *s, uint32_t j, double x[3], double v
         return;
     }
     for (int c = 0; c < 3; c++) {
-        x[c] = s->s.pos[3 * (size_t)j + c];
-        v[c] = s->s.vel[3 * (size_t)j + c];
+        x[c] = s->s.b[j].pos[c];
+        v[c] = s->s.b[j].vel[c];
     }
 }
 

@@ -176,26 +176,26 @@ static sim_result head_on(double en, double dt_per_tn, double v, int nfree, doub
     sim_alloc(&s, 2);
     double gap0 = v * (nfree + phase) * s.m.dt;
     double c = s.m.L / 2, half = (SIGMA + gap0) / 2;
-    double *x = s.s.pos, *u = s.s.vel;
+    double *x = s.s.b[0].pos, *u = s.s.b[0].vel, *x1 = s.s.b[1].pos, *u1 = s.s.b[1].vel;
     x[0] = c - half, x[1] = c, x[2] = 5;
-    x[3] = c + half, x[4] = c, x[5] = 5;
-    u[0] = v / 2, u[3] = -v / 2;
+    x1[0] = c + half, x1[1] = c, x1[2] = 5;
+    u[0] = v / 2, u1[0] = -v / 2;
     sim_result r = {0};
     r.rc = sim_start(&s);
     int in = 0, was = 0;
     for (long k = 0; k < 100000 && !r.rc; k++) {
         r.rc = gs_sim_step(&s);
-        double d = x[3] - x[0];
+        double d = x1[0] - x[0];
         in = d < SIGMA;
         if (in) {
             if (!r.overlap_steps) r.t_first = (double)s.s.step * s.m.dt;
             r.overlap_steps++;
         }
-        if (s.s.acc[0] != 0) r.force_steps++;
+        if (s.s.b[0].acc[0] != 0) r.force_steps++;
         if (was && !in) break;
         was = was || in;
     }
-    r.e = (u[3] - u[0]) / v;
+    r.e = (u1[0] - u[0]) / v;
     r.counted = s.c.contacts[GS_SPHERE];
     sim_release(&s);
     return r;
@@ -365,10 +365,10 @@ static impact plate_impact(int target, double en, double mu, double g, double vi
     int nfree = 20;
     double ts = (nfree + 0.5) * s.m.dt;
     double vz0 = sgn * vin + g * ts;
-    double *x = s.s.pos, *v = s.s.vel;
+    double *x = s.s.b[0].pos, *v = s.s.b[0].vel;
     x[0] = c, x[1] = c, x[2] = zs - vz0 * ts + g * ts * ts / 2;
     v[0] = vt[0], v[1] = vt[1], v[2] = vz0;
-    memcpy(s.s.omega, w, 3 * sizeof(double));
+    memcpy(s.s.w[0].omega, w, 3 * sizeof(double));
     impact r = {0};
     r.rc = sim_start(&s);
     for (int k = 0; k < 3; k++) r.v0[k] = vt[k < 2 ? k : 0], r.w0[k] = w[k];
@@ -378,15 +378,15 @@ static impact plate_impact(int target, double en, double mu, double g, double vi
         r.rc = gs_sim_step(&s);
         double xi = target == T_CEILING ? x[2] - zs : zs - x[2];
         if (xi > 0) was = 1;
-        if (was && xi <= 0 && s.s.acc[0] == 0 && s.s.acc[1] == 0) break;
+        if (was && xi <= 0 && s.s.b[0].acc[0] == 0 && s.s.b[0].acc[1] == 0) break;
     }
     double vz2 = v[2] * v[2] + 2 * g * (x[2] - zs);
     r.e = sqrt(vz2) / vin;
     /* gravity off in the oblique tests: the velocity is final */
-    for (int k = 0; k < 3; k++) r.dv[k] = v[k] - r.v0[k], r.dw[k] = s.s.omega[k] - w[k];
+    for (int k = 0; k < 3; k++) r.dv[k] = v[k] - r.v0[k], r.dw[k] = s.s.w[0].omega[k] - w[k];
     double n[3] = {0, 0, target == T_CEILING ? -1 : 1};
     /* contact-point velocity v - R w x n */
-    const double *wn = s.s.omega;
+    const double *wn = s.s.w[0].omega;
     r.slip0[0] = vt[0] - R * (w[1] * n[2] - w[2] * n[1]);
     r.slip0[1] = vt[1] - R * (w[2] * n[0] - w[0] * n[2]);
     r.slip1[0] = v[0] - R * (wn[1] * n[2] - wn[2] * n[1]);
@@ -495,11 +495,12 @@ static void test_oblique_pair(void)
     sim_alloc(&s, 2);
     double mass = s.m.mass, I = s.m.inertia;
     double gap0 = v * 20.5 * s.m.dt, c = s.m.L / 2, half = (SIGMA + gap0) / 2;
-    double *x = s.s.pos, *u = s.s.vel, *w = s.s.omega;
+    double *x = s.s.b[0].pos, *u = s.s.b[0].vel, *w = s.s.w[0].omega;
+    double *x1 = s.s.b[1].pos, *u1 = s.s.b[1].vel, *w1 = s.s.w[1].omega;
     x[0] = c - half, x[1] = c, x[2] = 5;
-    x[3] = c + half, x[4] = c, x[5] = 5;
-    u[0] = v / 2, u[3] = -v / 2;
-    w[2] = W, w[5] = W;
+    x1[0] = c + half, x1[1] = c, x1[2] = 5;
+    u[0] = v / 2, u1[0] = -v / 2;
+    w[2] = W, w1[2] = W;
     double n0[3] = {-1, 0, 0}; /* from grain 1 to grain 0 */
     /* contact-point relative velocity -R (w0 + w1) x n0 = -R (0, -2W, 0) */
     double slip0[3] = {0, 2 * R * W, 0};
@@ -507,7 +508,7 @@ static void test_oblique_pair(void)
     double theta = 0;
     for (long k = 0; k < 100000 && !rc; k++) {
         rc = gs_sim_step(&s);
-        double d[3] = {x[0] - x[3], x[1] - x[4], x[2] - x[5]};
+        double d[3] = {x[0] - x1[0], x[1] - x1[1], x[2] - x1[2]};
         double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         if (r < SIGMA) {
             was = 1;
@@ -517,9 +518,9 @@ static void test_oblique_pair(void)
     double J0[3], J1[3], P = 0, dwd = 0;
     for (int k = 0; k < 3; k++) {
         J0[k] = mass * u[k] - (k == 0 ? mass * v / 2 : 0);
-        J1[k] = mass * u[3 + k] - (k == 0 ? -mass * v / 2 : 0);
+        J1[k] = mass * u1[k] - (k == 0 ? -mass * v / 2 : 0);
         P = fmax(P, fabs(J0[k] + J1[k]));
-        dwd = fmax(dwd, fabs((w[k] - (k == 2 ? W : 0)) - (w[3 + k] - (k == 2 ? W : 0))));
+        dwd = fmax(dwd, fabs((w[k] - (k == 2 ? W : 0)) - (w1[k] - (k == 2 ? W : 0))));
     }
     double Jn = J0[0] * n0[0];
     double Jt[3] = {0, J0[1], J0[2]}, jt = sqrt(Jt[1] * Jt[1] + Jt[2] * Jt[2]);

@@ -84,8 +84,8 @@ static void place_grains(gs_sim *s, gt_rng *r, double zlo, double zhi, double vs
     for (uint32_t i = 0; i < s->s.n; i++) {
         place_grain(s, r, i, zlo, zhi - zlo, 0.005);
         for (int c = 0; c < 3; c++) {
-            s->s.vel[3 * i + c] = vs * gt_rng_normal(r) * (c == 2 ? vzf : 1);
-            s->s.omega[3 * i + c] = ws * gt_rng_normal(r);
+            s->s.b[i].vel[c] = vs * gt_rng_normal(r) * (c == 2 ? vzf : 1);
+            s->s.w[i].omega[c] = ws * gt_rng_normal(r);
         }
     }
 }
@@ -112,27 +112,26 @@ static void test_energy(void)
     double q = GS_PI * GS_PI / 1e4 / 2; /* (pi dt/t_n)^2 / 2 */
     double S1 = 0, S2 = 0, emax = 0;
     long ncoll = 0;
-    const double *x = s.s.pos, *v = s.s.vel;
     clock_t t0 = clock();
     for (long k = 1; k <= nsteps && !rc; k++) {
         rc = gs_sim_step(&s);
         /* collisions beginning now, and their normal energy */
         for (uint32_t i = 0; i < n; i++) {
             for (uint32_t j = i + 1; j < n; j++) {
-                double d[3] = {min_image(x[3 * i] - x[3 * j], L), min_image(x[3 * i + 1] - x[3 * j + 1], L),
-                               x[3 * i + 2] - x[3 * j + 2]};
+                double d[3] = {min_image(s.s.b[i].pos[0] - s.s.b[j].pos[0], L), min_image(s.s.b[i].pos[1] - s.s.b[j].pos[1], L),
+                               s.s.b[i].pos[2] - s.s.b[j].pos[2]};
                 double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                 int on = r2 < SIGMA * SIGMA;
                 if (on && !in[i * n + j]) {
                     double rr = sqrt(r2), vn = 0;
-                    for (int c = 0; c < 3; c++) vn += (v[3 * i + c] - v[3 * j + c]) * d[c] / rr;
+                    for (int c = 0; c < 3; c++) vn += (s.s.b[i].vel[c] - s.s.b[j].vel[c]) * d[c] / rr;
                     double En = mass / 4 * vn * vn;
                     S1 += q * En, S2 += q * En * q * En, ncoll++;
                 }
                 in[i * n + j] = (unsigned char)on;
             }
-            int onf = x[3 * i + 2] < R, onc = x[3 * i + 2] > gap - R;
-            double Ez = mass / 2 * v[3 * i + 2] * v[3 * i + 2];
+            int onf = s.s.b[i].pos[2] < R, onc = s.s.b[i].pos[2] > gap - R;
+            double Ez = mass / 2 * s.s.b[i].vel[2] * s.s.b[i].vel[2];
             if (onf && !in[n * n + i]) S1 += q * Ez, S2 += q * Ez * q * Ez, ncoll++;
             if (onc && !in[n * n + n + i]) S1 += q * Ez, S2 += q * Ez * q * Ez, ncoll++;
             in[n * n + i] = (unsigned char)onf, in[n * n + n + i] = (unsigned char)onc;
@@ -180,8 +179,8 @@ static void test_energy_scatterer(void)
     s.s.nsub = 1;
     s.s.sub = malloc(2 * sizeof(double));
     s.s.sub[0] = 2, s.s.sub[1] = 2;
-    s.s.pos[0] = 2.05, s.s.pos[1] = 2, s.s.pos[2] = 0.33; /* contact at z = 0.316: after ~1000 steps */
-    s.s.vel[2] = -20;
+    s.s.b[0].pos[0] = 2.05, s.s.b[0].pos[1] = 2, s.s.b[0].pos[2] = 0.33; /* contact at z = 0.316: after ~1000 steps */
+    s.s.b[0].vel[2] = -20;
     int rc = gs_sim_init(&s) || gs_sim_prime(&s);
     double e0 = gs_sim_energy(&s), worst = 0;
     for (long k = 0; k < 3000 && !rc; k++) {
@@ -212,7 +211,7 @@ static void test_free_flight(void)
     for (int k = 0; k < GS_NTYPES; k++) s.m.mu[k] = 0.25; /* spins take part (and must not change) */
     sim_alloc(&s, 1);
     const double x0[3] = {1.3, 3.7, 50}, v0[3] = {37.25, -21.5, 30}, w0[3] = {120, -75, 33};
-    memcpy(s.s.pos, x0, sizeof x0), memcpy(s.s.vel, v0, sizeof v0), memcpy(s.s.omega, w0, sizeof w0);
+    memcpy(s.s.b[0].pos, x0, sizeof x0), memcpy(s.s.b[0].vel, v0, sizeof v0), memcpy(s.s.w[0].omega, w0, sizeof w0);
     int rc = gs_sim_init(&s) || gs_sim_prime(&s);
     const long nsteps = 100000;
     long double dt = s.m.dt, g = GS_GRAVITY;
@@ -230,7 +229,7 @@ static void test_free_flight(void)
         double bx = 2 * eps * k * (xmax + vmax * s.m.dt) + eps * (double)k * k * vmax * s.m.dt;
         double bv = 2 * eps * k * vmax;
         for (int c = 0; c < 3; c++) {
-            double ex = fabs(s.s.pos[c] - ref[c]), ev = fabs(s.s.vel[c] - vref[c]), ew = fabs(s.s.omega[c] - w0[c]);
+            double ex = fabs(s.s.b[0].pos[c] - ref[c]), ev = fabs(s.s.b[0].vel[c] - vref[c]), ew = fabs(s.s.w[0].omega[c] - w0[c]);
             worst_x = fmax(worst_x, ex / bx), worst_v = fmax(worst_v, ev / bv), worst_w = fmax(worst_w, ew);
             if (ex > bx || ev > bv) within = 0;
         }
@@ -279,9 +278,9 @@ static shake_result shake(double sx, double sy, int perturb, long nsteps)
     random_scatterers(&s, &r, nsub);
     place_grains(&s, &r, 0.33, 0.42, 60, 1, 200);
     for (uint32_t i = 0; i < n; i++) {
-        s.s.vel[3 * i + 2] = -fabs(s.s.vel[3 * i + 2]) - 20; /* downwards, into the scatterers */
-        if (perturb) s.s.pos[3 * i] = nextafter(s.s.pos[3 * i], 10);
-        s.s.pos[3 * i] += sx, s.s.pos[3 * i + 1] += sy;
+        s.s.b[i].vel[2] = -fabs(s.s.b[i].vel[2]) - 20; /* downwards, into the scatterers */
+        if (perturb) s.s.b[i].pos[0] = nextafter(s.s.b[i].pos[0], 10);
+        s.s.b[i].pos[0] += sx, s.s.b[i].pos[1] += sy;
     }
     for (uint32_t k = 0; k < nsub; k++) {
         s.s.sub[2 * k] = fmod(s.s.sub[2 * k] + sx, L);
@@ -292,9 +291,9 @@ static shake_result shake(double sx, double sy, int perturb, long nsteps)
     for (long k = 0; k < nsteps && !res.rc; k++) res.rc = gs_sim_step(&s);
     res.pos = malloc(3 * n * sizeof(double));
     for (uint32_t i = 0; i < n; i++) {
-        res.pos[3 * i] = s.s.pos[3 * i] - sx;
-        res.pos[3 * i + 1] = s.s.pos[3 * i + 1] - sy;
-        res.pos[3 * i + 2] = s.s.pos[3 * i + 2];
+        res.pos[3 * i] = s.s.b[i].pos[0] - sx;
+        res.pos[3 * i + 1] = s.s.b[i].pos[1] - sy;
+        res.pos[3 * i + 2] = s.s.b[i].pos[2];
     }
     memcpy(res.contacts, s.c.contacts, sizeof res.contacts);
     sim_release(&s);

@@ -107,7 +107,7 @@ static slide_result slide(int friction, double v0)
     /* static overlap on the floor: kappa_floor xi = m g, MODEL.md's kappa */
     double mass = RHO * GS_PI * SIGMA * SIGMA * SIGMA / 6, R = SIGMA / 2, dt = s.m.dt;
     double le = log(0.878), kap = mass * (GS_PI * GS_PI + le * le) / (TN * TN);
-    double *x = s.s.pos, *v = s.s.vel, *w = s.s.omega;
+    double *x = s.s.b[0].pos, *v = s.s.b[0].vel, *w = s.s.w[0].omega;
     x[0] = 2, x[1] = 2, x[2] = R - mass * G / kap;
     v[0] = v0;
     slide_result r = {0};
@@ -131,7 +131,7 @@ static slide_result slide(int friction, double v0)
             r.v_mean += v[0], nafter++;
             r.u_max = fmax(r.u_max, fabs(u));
             r.u_lo = fmin(r.u_lo, u), r.u_hi = fmax(r.u_hi, u);
-            double a = s.s.acc[0];
+            double a = s.s.b[0].acc[0];
             r.a_max = fmax(r.a_max, fabs(a)), r.a_min = fmin(r.a_min, fabs(a));
             if (k > after && !(a * aprev < 0)) r.alternates = 0;
             aprev = a;
@@ -246,7 +246,7 @@ static hollow_result hollow(double mu, int friction, double zeq)
         s.s.sub[2 * k] = c + d * cos(a), s.s.sub[2 * k + 1] = c + d * sin(a);
     }
     /* dropped from 10 microns above first contact, on the axis */
-    double *x = s.s.pos;
+    double *x = s.s.b[0].pos;
     x[0] = c, x[1] = c, x[2] = sqrt(rc * rc - d * d) + 1e-3;
     hollow_result r = {0};
     r.rc = gs_sim_init(&s) || gs_sim_prime(&s);
@@ -257,12 +257,13 @@ static hollow_result hollow(double mu, int friction, double zeq)
     for (long k = 1; k <= n && !r.rc; k++) {
         r.rc = gs_sim_step(&s);
         if (k > n - 1000) {
-            r.a_t = fmax(r.a_t, fmax(fabs(s.s.acc[0]), fabs(s.s.acc[1])));
-            for (int j = 0; j < 3; j++) r.alpha = fmax(r.alpha, fabs(s.s.alpha[j]));
+            r.a_t = fmax(r.a_t, fmax(fabs(s.s.b[0].acc[0]), fabs(s.s.b[0].acc[1])));
+            for (int j = 0; j < 3; j++) r.alpha = fmax(r.alpha, fabs(s.s.w[0].alpha[j]));
         }
     }
     r.dz = x[2] - zeq, r.dx = x[0] - c, r.dy = x[1] - c;
-    r.w = sqrt(s.s.omega[0] * s.s.omega[0] + s.s.omega[1] * s.s.omega[1] + s.s.omega[2] * s.s.omega[2]);
+    const double *w = s.s.w[0].omega;
+    r.w = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
     sim_release(&s);
     return r;
 }

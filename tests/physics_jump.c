@@ -73,7 +73,7 @@ static void setup(gs_sim *s, const scene *sc, int jump)
     double vs = m->amplitude * m->w + 5;
     for (uint32_t i = 0; i < n; i++) {
         place_grain(s, &r, i, 0.36, 0.05, 0.01);
-        for (int c = 0; c < 3; c++) s->s.vel[3 * i + c] = vs * gt_rng_normal(&r);
+        for (int c = 0; c < 3; c++) s->s.b[i].vel[c] = vs * gt_rng_normal(&r);
     }
 }
 
@@ -132,7 +132,7 @@ static void test_certificates(const scene *sc, long nsteps)
     for (long k = 0; k < nsteps && !rc; k++) {
         rc = gs_sim_step(&s);
         const double *pos, *vel;
-        gs_sim_view(&s, &pos, &vel);
+        gs_sim_view(&s, &pos, &vel, NULL);
         double zf = gs_floor_z(&s.m, (double)s.s.step * s.m.dt);
         if (k % 10 == 0) {
             lists_checked++;
@@ -174,15 +174,16 @@ static divergence diverge(const scene *sc, int jump_b, int perturb_b, long nstep
     setup(&a, sc, 0);
     setup(&b, sc, jump_b);
     if (perturb_b)
-        for (uint32_t i = 0; i < b.s.n; i++) b.s.pos[3 * i] = nextafter(b.s.pos[3 * i], 100);
+        for (uint32_t i = 0; i < b.s.n; i++) b.s.b[i].pos[0] = nextafter(b.s.b[i].pos[0], 100);
     divergence d = {{-1, -1}, {0}};
     int rc = gs_sim_init(&a) || gs_sim_prime(&a) || gs_sim_init(&b) || gs_sim_prime(&b);
     for (long k = 0; k < nsteps && !rc && d.pass[1] < 0; k++) {
         rc = gs_sim_step(&a) || gs_sim_step(&b);
-        const double *pb, *vb;
-        gs_sim_view(&b, &pb, &vb);
+        const double *pa, *va, *pb, *vb;
+        gs_sim_view(&a, &pa, &va, NULL);
+        gs_sim_view(&b, &pb, &vb, NULL);
         double worst = 0;
-        for (uint32_t q = 0; q < 3 * a.s.n; q++) worst = fmax(worst, fabs(a.s.pos[q] - pb[q]));
+        for (uint32_t q = 0; q < 3 * a.s.n; q++) worst = fmax(worst, fabs(pa[q] - pb[q]));
         for (int t = 0; t < 2; t++)
             if (d.pass[t] < 0 && worst > thresholds[t]) d.pass[t] = k + 1;
     }

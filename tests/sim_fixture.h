@@ -19,18 +19,15 @@ UNUSED static void sim_alloc(gs_sim *s, uint32_t n)
 {
     gs_model_derive(&s->m);
     s->s.n = n;
-    s->s.pos = calloc(3 * n, sizeof(double));
-    s->s.vel = calloc(3 * n, sizeof(double));
-    s->s.omega = calloc(3 * n, sizeof(double));
-    s->s.acc = calloc(3 * n, sizeof(double));
-    s->s.alpha = calloc(3 * n, sizeof(double));
+    s->s.b = calloc(n, sizeof *s->s.b);
+    s->s.w = calloc(n, sizeof *s->s.w);
     s->max_overlap_frac = 0.05;
 }
 
 UNUSED static void sim_release(gs_sim *s)
 {
     gs_sim_free(s);
-    free(s->s.pos), free(s->s.vel), free(s->s.omega), free(s->s.acc), free(s->s.alpha), free(s->s.sub);
+    free(s->s.b), free(s->s.w), free(s->s.sub);
 }
 
 UNUSED static double min_image(double d, double L) { return d - L * nearbyint(d / L); }
@@ -62,16 +59,17 @@ UNUSED static void random_scatterers(gs_sim *s, gt_rng *r, uint32_t nsub)
  * put it if none is that far). */
 UNUSED static void place_grain(gs_sim *s, gt_rng *r, uint32_t i, double z0, double h, double margin)
 {
-    double L = s->m.L, far = s->m.sigma + margin, *x = s->s.pos;
+    double L = s->m.L, far = s->m.sigma + margin;
     for (int tries = 0;; tries++) {
         double p[3] = {L * gt_rng_uniform(r), L * gt_rng_uniform(r), z0 + h * gt_rng_uniform(r)};
         int free_ = 1;
         for (uint32_t j = 0; j < i && free_; j++) {
-            double dx = min_image(p[0] - x[3 * j], L), dy = min_image(p[1] - x[3 * j + 1], L), dz = p[2] - x[3 * j + 2];
+            const double *x = s->s.b[j].pos;
+            double dx = min_image(p[0] - x[0], L), dy = min_image(p[1] - x[1], L), dz = p[2] - x[2];
             if (dx * dx + dy * dy + dz * dz < far * far) free_ = 0;
         }
         if (free_ || tries > 100000) {
-            for (int c = 0; c < 3; c++) x[3 * i + c] = p[c];
+            for (int c = 0; c < 3; c++) s->s.b[i].pos[c] = p[c];
             return;
         }
     }

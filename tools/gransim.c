@@ -338,13 +338,22 @@ static void resolve(run *r, const gt_opts *o)
 
 static void alloc_state(gs_state *s)
 {
-    size_t m = 3 * (size_t)s->n + 1;
-    s->pos = calloc(m, sizeof(double));
-    s->vel = calloc(m, sizeof(double));
-    s->omega = calloc(m, sizeof(double));
-    s->acc = calloc(m, sizeof(double));
-    s->alpha = calloc(m, sizeof(double));
-    if (!s->pos || !s->vel || !s->omega || !s->acc || !s->alpha) gt_die("out of memory");
+    s->b = calloc((size_t)s->n + 1, sizeof *s->b);
+    s->w = calloc((size_t)s->n + 1, sizeof *s->w);
+    if (!s->b || !s->w) gt_die("out of memory");
+}
+
+/* The checkpoint keeps the state as five arrays of 3 n values: pos, vel,
+ * omega, acc, alpha.  Field a of grain i: */
+static double *state_field(gs_state *s, uint32_t i, int a)
+{
+    switch (a) {
+    case 0: return s->b[i].pos;
+    case 1: return s->b[i].vel;
+    case 2: return s->w[i].omega;
+    case 3: return s->b[i].acc;
+    default: return s->w[i].alpha;
+    }
 }
 
 /* Random sequential placement between the plates, clear of the scatterers:
@@ -403,7 +412,7 @@ static void place_random(run *r)
                 for (int dx = 0; dx < span && !clash; dx++) {
                     int gx = nc < 3 ? dx : (cx + dx - off + nc) % nc, gy = nc < 3 ? dy : (cy + dy - off + nc) % nc;
                     for (uint32_t j = head[gy * nc + gx]; j != UINT32_MAX && !clash; j = next[j]) {
-                        double ddx = x - s->pos[3 * j], ddy = y - s->pos[3 * j + 1], ddz = z - s->pos[3 * j + 2];
+                        double ddx = x - s->b[j].pos[0], ddy = y - s->b[j].pos[1], ddz = z - s->b[j].pos[2];
                         ddx -= m->L * nearbyint(ddx / m->L);
                         ddy -= m->L * nearbyint(ddy / m->L);
                         if (ddx * ddx + ddy * ddy + ddz * ddz < m->sigma * m->sigma) clash = 1;
@@ -423,14 +432,14 @@ static void place_random(run *r)
                     }
             }
             if (clash) continue;
-            s->pos[3 * i] = x, s->pos[3 * i + 1] = y, s->pos[3 * i + 2] = z;
+            s->b[i].pos[0] = x, s->b[i].pos[1] = y, s->b[i].pos[2] = z;
             next[i] = head[cy * nc + cx];
             head[cy * nc + cx] = i;
             placed = 1;
         }
         if (!placed)
             gt_die("cannot place %u grains between the plates without overlap (placed %u): lower --phi or --n", s->n, i);
-        for (int c = 0; c < 3; c++) s->vel[3 * i + c] = v0 * gt_rng_normal(&r->rng);
+        for (int c = 0; c < 3; c++) s->b[i].vel[c] = v0 * gt_rng_normal(&r->rng);
     }
     free(head);
     free(next);
@@ -451,24 +460,26 @@ static void load_init(run *r, const char *path)
     gs_state *s = &r->sim.s;
     if (f.n != s->n) gt_die("%s: holds %u grains, the run asks for %u (give --n %u)", path, f.n, s->n, f.n);
     if (!(f.fields & GF_FIELD_BIT(GF_POS))) gt_die("%s: the first frame has no positions", path);
-    size_t m = 3 * (size_t)f.n * sizeof(double);
-    memcpy(s->pos, f.data[GF_POS], m);
-    if (f.fields & GF_FIELD_BIT(GF_VEL)) memcpy(s->vel, f.data[GF_VEL], m);
-    if (f.fields & GF_FIELD_BIT(GF_OMEGA)) memcpy(s->omega, f.data[GF_OMEGA], m);
-    for (size_t k = 0; k < 3 * (size_t)f.n; k++)
-        if (!isfinite(s->pos[k]) || !isfinite(s->vel[k]) || !isfinite(s->omega[k]))
-            gt_die("%s: grain %zu has a value that is not a finite number", path, k / 3);
+    for (uint32_t i = 0; i < f.n; i++) {
+        memcpy(s->b[i].pos, &f.data[GF_POS][3 * (size_t)i], sizeof s->b[i].pos);
+        if (f.fields & GF_FIELD_BIT(GF_VEL)) memcpy(s->b[i].vel, &f.data[GF_VEL][3 * (size_t)i], sizeof s->b[i].vel);
+        if (f.fields & GF_FIELD_BIT(GF_OMEGA))
+            memcpy(s->w[i].omega, &f.data[GF_OMEGA][3 * (size_t)i], sizeof s->w[i].omega);
+        for (int c = 0; c < 3; c++)
+            if (!isfinite(s->b[i].pos[c]) || !isfinite(s->b[i].vel[c]) || !isfinite(s->w[i].omega[c]))
+                gt_die("%s: grain %u has a value that is not a finite number", path, i);
+    }
     const gs_model *md = &r->sim.m;
     for (uint32_t i = 0; i < f.n; i++) {
-        double z = s->pos[3 * i + 2];
+        double z = s->b[i].pos[2];
         if (z < 0 || z > md->gap)
             gt_die("%s: grain %u is at z = %g, outside the plates [0, %g]", path, i, z, md->gap);
         /* unwrapped coordinates this far out would round a slow grain's
          * step away (gs_model.h) */
         for (int c = 0; c < 2; c++)
-            if (fabs(s->pos[3 * i + c]) > GS_MAX_UNWRAPPED)
+            if (fabs(s->b[i].pos[c]) > GS_MAX_UNWRAPPED)
                 gt_die("%s: grain %u is at %c = %g cm, beyond +-%g cm, where a step's motion is lost to rounding: "
-                       "wrap the positions into the box", path, i, "xy"[c], s->pos[3 * i + c], GS_MAX_UNWRAPPED);
+                       "wrap the positions into the box", path, i, "xy"[c], s->b[i].pos[c], GS_MAX_UNWRAPPED);
     }
     /* only the first frame is used, but a damaged stream is refused, as a
      * damaged substrate is: read on to the end without decoding */
@@ -571,8 +582,8 @@ static int write_checkpoint(run *r)
     size_t m = 3 * (size_t)s->n;
     unsigned char *state = malloc(5 * m * 8 + 1);
     if (!state) gt_die("out of memory");
-    const double *arr[5] = {s->pos, s->vel, s->omega, s->acc, s->alpha};
-    for (int a = 0; a < 5; a++) put_le_doubles(state + (size_t)a * m * 8, arr[a], m);
+    for (int a = 0; a < 5; a++)
+        for (uint32_t i = 0; i < s->n; i++) put_le_doubles(state + ((size_t)a * m + 3 * (size_t)i) * 8, state_field(s, i, a), 3);
     uint64_t meta[M_COUNT] = {0};
     meta[M_STEP] = s->step;
     meta[M_FRAME] = r->frame_k;
@@ -756,10 +767,10 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
 static void write_frame(run *r)
 {
     gs_state *s = &r->sim.s;
-    const double *pos, *vel;
-    gs_sim_view(&r->sim, &pos, &vel);
+    const double *pos, *vel, *omega;
+    gs_sim_view(&r->sim, &pos, &vel, &omega);
     gf_frame f = {.time = (double)s->step * r->sim.m.dt, .step = s->step, .n = s->n, .fields = r->fields,
-                  .data = {(double *)pos, (double *)vel, s->omega}}; /* only read */
+                  .data = {(double *)pos, (double *)vel, (double *)omega}}; /* only read */
     int rc = gf_writer_put_frame(r->w, &f);
     if (rc == GF_EPIPE) {
         /* our reader went away: keep what we can, end quietly */
@@ -949,8 +960,9 @@ int main(int argc, char **argv)
     if (ckp) {
         size_t m = 3 * (size_t)s->n;
         if (ck.state_len != 5 * m * 8) gt_die("%s: checkpoint state does not match %u grains", gt_str(&o, "resume"), s->n);
-        double *arr[5] = {s->pos, s->vel, s->omega, s->acc, s->alpha};
-        for (int a = 0; a < 5; a++) get_le_doubles(arr[a], ck.state + (size_t)a * m * 8, m);
+        for (int a = 0; a < 5; a++)
+            for (uint32_t i = 0; i < s->n; i++)
+                get_le_doubles(state_field(s, i, a), ck.state + ((size_t)a * m + 3 * (size_t)i) * 8, 3);
         s->step = ck.meta[M_STEP];
         r.frame_k = ck.meta[M_FRAME];
         for (int k = 0; k < 4; k++) r.rng.s[k] = ck.meta[M_RNG0 + k];
