@@ -182,6 +182,12 @@ static double skin_time(const gs_sim *s, uint32_t i)
     return (sqrt(pv * pv - vv * c) - pv) / vv; /* c < 0: one positive root */
 }
 
+static int out_of_memory(gs_sim *s)
+{
+    if (!s->fail.code) s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+    return s->fail.code;
+}
+
 /* After a step: touched grains' sleeping neighbours wake; untouched awake
  * grains whose certificate covers a step or more go to sleep. */
 static void certify(gs_sim *s, double zf, double vzf)
@@ -218,7 +224,7 @@ static void certify(gs_sim *s, double zf, double vzf)
         if (s->g[i].mark || gs_moved2(s, i, s->g[i].ref) <= lim) continue;
         int added = gs_pair_refresh(s, i);
         if (added < 0) {
-            if (!s->fail.code) s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+            out_of_memory(s);
             break;
         }
         for (int a = 0; a < added; a++) {
@@ -230,8 +236,7 @@ static void certify(gs_sim *s, double zf, double vzf)
     }
     /* a grain woken here may have slept farther than skin_scat/2 from where
      * its scatterer list was made: refresh it before it is certified */
-    if (gs_scat_refresh_stale(s, s->act + woken, s->nact - woken) && !s->fail.code)
-        s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
+    if (gs_scat_refresh_stale(s, s->act + woken, s->nact - woken)) out_of_memory(s);
     uint32_t na = 0;
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
@@ -265,19 +270,10 @@ static void correct_awake(gs_sim *s)
     for (uint32_t q = 0; q < s->nact; q++) {
         uint32_t i = s->act[q];
         gs_correct_one(s, i, hdt, im, iI, m->gravity, 1);
-        const double *a = s->s.b[i].acc, *w = s->s.w[i].omega;
-        /* a NaN or an infinity anywhere makes the sum non-finite */
-        if (!isfinite(a[0] + a[1] + a[2] + w[0] + w[1] + w[2]) && !s->fail.code)
-            s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
+        if (!gs_grain_finite(s, i) && !s->fail.code) s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
         double *f = s->wk[i].force, *t = s->wk[i].torque;
         f[0] = f[1] = f[2] = t[0] = t[1] = t[2] = 0;
     }
-}
-
-static int out_of_memory(gs_sim *s)
-{
-    if (!s->fail.code) s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
-    return s->fail.code;
 }
 
 /* Start loading what waking grain i will read: its record, state and lists

@@ -23,6 +23,16 @@ static void *xcalloc(size_t n, size_t size, int *bad)
     return p;
 }
 
+/* As xcalloc, starting on a cache line, for the per-grain records. */
+static void *xcalloc_lines(size_t n, size_t size, int *bad)
+{
+    size_t bytes = ((n ? n : 1) * size + 63) / 64 * 64; /* aligned_alloc wants a multiple of the alignment */
+    void *p = aligned_alloc(64, bytes);
+    if (p) memset(p, 0, bytes);
+    else *bad = 1;
+    return p;
+}
+
 /* The grid cell of scatterer k. */
 static size_t scat_cell(const gs_sim *s, uint32_t k)
 {
@@ -39,14 +49,10 @@ int gs_sim_init(gs_sim *s)
     if (!(s->skin > 0)) s->skin = (s->jump ? GS_SKIN_JUMP : GS_SKIN_STEP) * s->m.sigma;
     if (!s->jump) s->skin_scat = s->skin;
     else if (!(s->skin_scat > 0)) s->skin_scat = GS_SKIN_SCAT_JUMP * s->m.sigma;
-    s->wk = aligned_alloc(64, ((n ? n : 1) * sizeof *s->wk + 63) / 64 * 64);
-    if (s->wk) memset(s->wk, 0, (n ? n : 1) * sizeof *s->wk);
-    else bad = 1;
+    s->wk = xcalloc_lines(n, sizeof *s->wk, &bad);
     /* one record a cache line (gs_sim.h) */
     _Static_assert(sizeof(gs_grain) == 64, "gs_grain is one cache line");
-    s->g = aligned_alloc(64, (n ? n : 1) * sizeof *s->g);
-    if (s->g) memset(s->g, 0, (n ? n : 1) * sizeof *s->g);
-    else bad = 1;
+    s->g = xcalloc_lines(n, sizeof *s->g, &bad);
     s->eel = xcalloc(n, sizeof(double), &bad);
     s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
     s->cell_prev = xcalloc(n, sizeof(uint32_t), &bad);
@@ -271,14 +277,15 @@ int gs_sim_prime(gs_sim *s)
     }
     forces(s, (double)s->s.step * s->m.dt);
     const gs_model *m = &s->m;
-    for (uint32_t i = 0; i < n; i++)
+    for (uint32_t i = 0; i < n; i++) {
+        gs_work *w = &s->wk[i];
         for (int c = 0; c < 3; c++) {
-            s->s.b[i].acc[c] = s->wk[i].force[c] / m->mass;
-            s->s.w[i].alpha[c] = s->wk[i].torque[c] / m->inertia;
+            s->s.b[i].acc[c] = w->force[c] / m->mass;
+            s->s.w[i].alpha[c] = w->torque[c] / m->inertia;
+            w->force[c] = w->torque[c] = 0;
         }
-    for (uint32_t i = 0; i < n; i++) s->s.b[i].acc[2] -= m->gravity;
-    for (uint32_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++) s->wk[i].force[c] = s->wk[i].torque[c] = 0;
+        s->s.b[i].acc[2] -= m->gravity;
+    }
     s->all_busy = 1;
     if (s->jump) { /* everyone awake */
         for (uint32_t i = 0; i < n; i++) s->g[i].wake = 0;
@@ -356,12 +363,7 @@ void gs_check_finite(gs_sim *s)
 {
     for (uint32_t q = 0; q < s->ntouched && !s->fail.code; q++) {
         uint32_t i = s->tlist[q];
-        const double *a = s->s.b[i].acc, *w = s->s.w[i].omega;
-        /* a NaN or an infinity anywhere makes the sum non-finite (finite
-         * values this large, 1e308, would be as wrong) */
-        double sum = a[0] + a[1] + a[2] + w[0] + w[1] + w[2];
-        if (!isfinite(sum))
-            s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
+        if (!gs_grain_finite(s, i)) s->fail = (gs_failure){GS_ENAN, s->s.step, i, i, -1, 0};
     }
 }
 

@@ -179,7 +179,7 @@ void gs_jump_restore(gs_sim *s);
  * the next step or call. */
 void gs_sim_view(gs_sim *s, const double **pos, const double **vel, const double **omega);
 /* Rebuild the neighbour lists from the positions saved at their last build
- * (s->ref), as they were then: a resumed jump run must go on with the same
+ * (each grain's g[i].ref), as they were then: a resumed jump run must go on with the same
  * lists, since its rounding depends on when they are rebuilt.  0, or -1. */
 int gs_sim_restore_lists(gs_sim *s);
 

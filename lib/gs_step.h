@@ -4,6 +4,8 @@
 #ifndef GS_STEP_H
 #define GS_STEP_H
 
+#include <math.h>
+
 #include "gs_sim.h"
 
 /* Contacts of grain i with the plates and its listed scatterers, at floor
@@ -57,6 +59,14 @@ static inline void gs_correct_one(gs_sim *s, uint32_t i, double hdt, double im, 
             al[c] = aln;
         }
     }
+}
+/* Grain i's accelerations and spin are finite: a NaN or an infinity
+ * anywhere makes their sum non-finite (finite values this large, 1e308,
+ * would be as wrong). */
+static inline int gs_grain_finite(const gs_sim *s, uint32_t i)
+{
+    const double *a = s->s.b[i].acc, *w = s->s.w[i].omega;
+    return isfinite(a[0] + a[1] + a[2] + w[0] + w[1] + w[2]);
 }
 /* Zero the forces and torques of the touched grains, for the next step. */
 void gs_clear_touched_forces(gs_sim *s);
