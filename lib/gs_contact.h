@@ -35,14 +35,17 @@ static inline void gs_contact(const gs_model *m, int type, double xi, const doub
     double mu = m->mu[type];
     if (mu <= 0) return;
     double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
-    double vts = sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
-    if (vts == 0) return;
-    double ft = mu * fn;
-    if (m->friction == GS_FRICTION_CAPPED) {
-        double cap = GS_FRICTION_C * m->mt[type] * vts / m->dt;
-        if (ft > cap) ft = cap;
-    }
-    double s = -ft / vts;
+    double vts2 = vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2];
+    if (vts2 == 0) return;
+    double ft = mu * fn, s; /* F_t = s v_t */
+    /* Capped, |F_t| = min(mu F_n, k |v_t|) with k = c m_t / dt: where the
+     * cap holds (most contacts: slow slip) s = -k, and the comparison on
+     * squares needs no root; only Coulomb sliding pays for |v_t|. */
+    double k = GS_FRICTION_C * m->mt[type] / m->dt;
+    if (m->friction == GS_FRICTION_CAPPED && ft * ft > k * k * vts2)
+        s = -k;
+    else
+        s = -ft / sqrt(vts2);
     double Ft[3] = {s * vt[0], s * vt[1], s * vt[2]};
     F[0] += Ft[0];
     F[1] += Ft[1];

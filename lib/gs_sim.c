@@ -158,7 +158,7 @@ void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
     if (r2 >= m->sigma * m->sigma) return;
     double r = sqrt(r2), xi = m->sigma - r;
     if (r == 0) return; /* coincident centres: no normal; the overlap guard fires */
-    double nrm[3] = {d[0] / r, d[1] / r, d[2] / r};
+    double ir = 1 / r, nrm[3] = {d[0] * ir, d[1] * ir, d[2] * ir};
     const double *vi = s->wk[i].vstar, *vj = s->wk[j].vstar;
     const double *wi = s->wk[i].wstar, *wj = s->wk[j].wstar;
     double R = m->radius;
@@ -222,7 +222,7 @@ void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
         double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         if (r2 >= rc2) continue;
         double r = sqrt(r2), xi = m->rc_scat - r;
-        double n[3] = {d[0] / r, d[1] / r, d[2] / r};
+        double ir = 1 / r, n[3] = {d[0] * ir, d[1] * ir, d[2] * ir};
         double vrel[3] = {v[0] - R * (w[1] * n[2] - w[2] * n[1]), v[1] - R * (w[2] * n[0] - w[0] * n[2]),
                           v[2] - R * (w[0] * n[1] - w[1] * n[0]) - vzf};
         gs_contact(m, GS_SCATTERER, xi, n, vrel, F, T);
