@@ -53,6 +53,16 @@ static double floor_gap_time(double gap, double closing_lab, double g, double cl
 {
     return gs_hi(fall_time(gap, closing_lab, g), fall_time(gap, closing_floor, G));
 }
+/* min(t, floor_gap_time(...)), the same value, without the second bound
+ * when the first already reaches t (most calls: roots and divisions are the
+ * certificates' cost) */
+static double floor_gap_time_below(double t, double gap, double closing_lab, double g, double closing_floor,
+                                   double G)
+{
+    double lab = fall_time(gap, closing_lab, g);
+    if (lab >= t) return t;
+    return gs_lo(t, gs_hi(lab, fall_time(gap, closing_floor, G)));
+}
 
 double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
 {
@@ -62,13 +72,13 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
     double eps = slack(m);
     double h = x[2] - zf, uz = v[2] - vzf; /* height and vertical speed relative to the floor */
     double down = gs_hi(0, -v[2]) + aw, up = gs_hi(0, v[2]) + aw;
-    double t = floor_gap_time(h - m->radius - eps, down, g, -uz, G);
     /* the ceiling: closing at u_z, the ceiling's own lag at most (A w^2 - g)
      * tau^2/2 ahead of the grain's fall when the drive beats gravity */
     double tc = m->gap - h - m->radius - eps;
-    t = gs_lo(t, tc <= 0 ? 0 : gs_hi(up > 0 ? tc / up : INFINITY, fall_time(tc, uz, gs_hi(0, aw2 - g))));
+    double t = tc <= 0 ? 0 : gs_hi(up > 0 ? tc / up : INFINITY, fall_time(tc, uz, gs_hi(0, aw2 - g)));
+    t = floor_gap_time_below(t, h - m->radius - eps, down, g, -uz, G);
     if (s->s.nsub) {
-        double tv = floor_gap_time(h - m->rc_scat - eps, down, g, -uz, G);
+        double tv = floor_gap_time_below(t, h - m->rc_scat - eps, down, g, -uz, G);
         if (tv < t) {
             /* Scatterer k, on the floor plane, is at r0 = x - X_k now.  The
              * grain moves by v tau - g tau^2/2 z and the floor by at most
@@ -102,8 +112,8 @@ double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
                 double tq = gq <= 0 ? 0 : (closing_h > 0 ? gq / closing_h : INFINITY);
                 if (tq >= th) continue;
                 double rv = (dx * v[0] + dy * v[1]) / r3;
-                tq = gs_hi(tq, floor_gap_time(g3q, aw - rv - h * v[2] / r3, g, -rv - h * uz / r3, G));
-                if (tq < th) th = tq;
+                /* th = min(th, max(tq, the fall's bound)) */
+                th = gs_hi(tq, floor_gap_time_below(th, g3q, aw - rv - h * v[2] / r3, g, -rv - h * uz / r3, G));
             }
             t = gs_lo(t, gs_hi(tv, th));
         }
