@@ -213,7 +213,7 @@ void gs_freeflight_update(gs_sim *s)
     uint64_t step = s->s.step;
     uint64_t *ns = s->next_search;
     double dt = s->m.dt, zf, vzf;
-    gs_floor_motion(&s->m, (double)step * dt, &zf, &vzf);
+    gs_drive(s, step, &zf, &vzf);
     /* Touched grains change course: they and their neighbours (whose
      * certificates assumed their free flight) are searched next step. */
     for (uint32_t t = 0; t < s->ntouched; t++) {

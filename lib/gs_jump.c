@@ -321,9 +321,8 @@ int gs_jump_step(gs_sim *s)
     /* those due at the next step: their data has a step's time to arrive */
     prefetch_due(s, 0, s->s.step + 2);
     s->s.step++;
-    const gs_model *m = &s->m;
     double zf = 0, vzf = 0;
-    if (s->nact) gs_floor_motion(m, (double)s->s.step * m->dt, &zf, &vzf);
+    if (s->nact) gs_drive(s, s->s.step, &zf, &vzf);
     gs_touched_reset(s);
     /* Each awake grain in one pass, while its state is in the cache: move
      * it, renew its lists if it strayed, search its plates and scatterers

@@ -34,13 +34,6 @@ double gs_dt_limit(const gs_model *m, int k)
 }
 
 double gs_floor_z(const gs_model *m, double t) { return m->amplitude * sin(m->w * t); }
-double gs_floor_vz(const gs_model *m, double t) { return m->amplitude * m->w * cos(m->w * t); }
-void gs_floor_motion(const gs_model *m, double t, double *z, double *vz)
-{
-    double p = m->w * t; /* sin and cos of one angle: one sincos call */
-    *z = m->amplitude * sin(p);
-    *vz = m->amplitude * m->w * cos(p);
-}
 
 /* With beta = gamma / (2 m_eff) = -ln(e_n)/t_n and omega = pi/t_n, the
  * overlap is xi(t) = (v0/omega) e^(-beta t) sin(omega t) and the force

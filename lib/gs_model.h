@@ -80,11 +80,9 @@ void gs_model_derive(gs_model *m);
  * is larger: the predictor damps with a velocity half a step late.) */
 double gs_dt_limit(const gs_model *m, int k);
 
-/* Plate (floor) height and velocity at time t: A sin(w t), A w cos(w t). */
+/* Plate (floor) height at time t: A sin(w t).  The step takes it and the
+ * floor's speed from gs_drive (gs_step.h), a function of the step. */
 double gs_floor_z(const gs_model *m, double t);
-double gs_floor_vz(const gs_model *m, double t);
-/* Both at once (the same values, cheaper). */
-void gs_floor_motion(const gs_model *m, double t, double *z, double *vz);
 
 /* The clamped linear spring-dashpot, solved exactly (Schwager and Poeschel,
  * Granular Matter 9, 465, 2007): for a contact of collision time tn and

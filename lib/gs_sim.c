@@ -84,7 +84,7 @@ int gs_sim_init(gs_sim *s)
     size_t ncell = (size_t)s->ns * s->ns;
     s->sgrid_start = xcalloc(ncell + 1, sizeof(uint32_t), &bad);
     s->sgrid = xcalloc(nsub, sizeof *s->sgrid, &bad);
-    if (bad) return -1;
+    if (bad || gs_drive_init(s)) return -1;
     /* counting sort of scatterers by cell (stable: index order within a cell) */
     uint32_t *count = calloc(ncell + 1, sizeof(uint32_t));
     if (!count) return -1;
@@ -128,6 +128,7 @@ void gs_sim_free(gs_sim *s)
     free(s->sgrid_start);
     free(s->sgrid);
     free(s->cpair_key);
+    free(s->drive_tab);
 }
 
 /* Record a contact for the counters and the overlap guard. */
@@ -240,14 +241,14 @@ void gs_touched_reset(gs_sim *s)
     s->ntouched = 0;
 }
 
-/* Forces and torques at time t from positions s->s.b[].pos and predicted
+/* Forces and torques at the current step from positions s->s.b[].pos and predicted
  * velocities vstar, wstar. */
-static void forces(gs_sim *s, double t)
+static void forces(gs_sim *s)
 {
     uint32_t n = s->s.n;
-    const gs_model *m = &s->m;
     gs_touched_reset(s);
-    double zf = gs_floor_z(m, t), vzf = gs_floor_vz(m, t);
+    double zf, vzf;
+    gs_drive(s, s->s.step, &zf, &vzf);
     uint64_t step = s->s.step, searched = 0;
     for (uint32_t i = 0; i < n; i++)
         if (s->next_search[i] <= step) {
@@ -275,7 +276,7 @@ int gs_sim_prime(gs_sim *s)
         memcpy(s->wk[i].vstar, s->s.b[i].vel, sizeof s->wk[i].vstar);
         memcpy(s->wk[i].wstar, s->s.w[i].omega, sizeof s->wk[i].wstar);
     }
-    forces(s, (double)s->s.step * s->m.dt);
+    forces(s);
     const gs_model *m = &s->m;
     for (uint32_t i = 0; i < n; i++) {
         gs_work *w = &s->wk[i];
@@ -376,7 +377,7 @@ int gs_sim_step(gs_sim *s)
         s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
         return s->fail.code;
     }
-    forces(s, (double)s->s.step * s->m.dt);
+    forces(s);
     correct(s);
     gs_check_finite(s);
     if (s->skip) gs_freeflight_update(s);

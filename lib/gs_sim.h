@@ -57,6 +57,10 @@ typedef struct {
     double x, y;   /* scatterer centre in grain i's unwrapped frame */
 } gs_scat_entry;
 
+/* Steps per block of the floor's motion (gs_drive.c): one sine and cosine
+ * per block, a table of 16 B a step. */
+#define GS_DRIVE_BLOCK 256
+
 /* List skins, in units of sigma.  The step integrators (plain, skip) look
  * at every listed candidate of every grain each step: a thin skin.  The jump
  * integrator looks only at awake grains and refreshes each grain's lists
@@ -140,6 +144,12 @@ typedef struct {
                                    * since sifting writes it for grains the step does not read */
     uint64_t *hkey;               /* wake step of heap[p] */
     double *view_pos, *view_vel, *view_omega; /* gs_sim_view's output, 3 n each */
+    /* the floor's motion (gs_drive.c): cos and sin of w dt b for b <
+     * GS_DRIVE_BLOCK, side by side, and of w dt B a for the block a last
+     * asked for */
+    double *drive_tab;
+    uint64_t drive_block;
+    double drive_cos, drive_sin;
     /* cell grid over ref, for finding neighbours */
     int nc;                       /* cells per side, 0 = all pairs */
     double cell;

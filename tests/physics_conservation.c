@@ -50,6 +50,7 @@
 
 #include "gs_model.h"
 #include "gs_sim.h"
+#include "gs_step.h"
 #include "gt_rng.h"
 #include "sim_fixture.h"
 #include "tap.h"
@@ -336,8 +337,56 @@ static void test_shift(void)
     free(a.pos), free(p.pos), free(bx.pos), free(by.pos), free(bxy.pos);
 }
 
+/* The floor's motion the step uses (gs_drive: a table and the angle
+ * addition formulas) against A sin(w dt k) and A w cos(w dt k) in long
+ * double from the same w and dt.  Either way the phase w dt k carries the
+ * rounding of a product near 1e4 rad after 50 s, about 2 ulp of the phase
+ * in all, and the sum a few ulp of A: the tolerance is 4 ulp of the phase
+ * plus 8 of the value.  The direct double formula must pass the same bound
+ * (a check of the bound itself), and a block's steps must not depend on the
+ * order they are asked in (a resumed run starts anywhere). */
+static void test_drive(void)
+{
+    gs_sim s;
+    memset(&s, 0, sizeof s);
+    model_defaults(&s.m);
+    s.m.amplitude = 0.024; /* Gamma 3.5 at 60 Hz */
+    sim_alloc(&s, 1);
+    int rc = gs_sim_init(&s);
+    const double eps = DBL_EPSILON, A = s.m.amplitude, w = s.m.w, dt = s.m.dt;
+    uint64_t steps[] = {0, 1, 2, 255, 256, 257, 511, 12345, 1000003, 14084507, 70422535, 70422536};
+    long bad = 0, bad_direct = 0, checked = 0;
+    double worst = 0;
+    gt_rng r;
+    gt_rng_seed(&r, 11);
+    const size_t nfixed = sizeof steps / sizeof *steps, nrandom = 2000;
+    /* the fixed steps, random ones, then the fixed ones backwards */
+    for (size_t q = 0; q < 2 * nfixed + nrandom; q++) {
+        uint64_t k = q < nfixed             ? steps[q]
+                     : q < nfixed + nrandom ? (uint64_t)(gt_rng_uniform(&r) * 7.1e7)
+                                            : steps[2 * nfixed + nrandom - 1 - q];
+        double z, vz;
+        gs_drive(&s, k, &z, &vz);
+        long double phi = (long double)w * ((long double)dt * (long double)k);
+        long double ze = A * sinl(phi), vze = A * w * cosl(phi);
+        double tz = (4 * (double)phi + 8) * eps * A, tv = tz * w;
+        double ez = fabs((double)(z - ze)), ev = fabs((double)(vz - vze));
+        if (ez > tz || ev > tv) bad++;
+        worst = fmax(worst, fmax(ez / tz, ev / tv));
+        double p = w * ((double)k * dt);
+        if (fabs((double)(A * sin(p) - ze)) > tz || fabs((double)(A * w * cos(p) - vze)) > tv) bad_direct++;
+        checked++;
+    }
+    ok(!rc && bad == 0 && bad_direct == 0,
+       "floor motion from the table within 4 ulp of the phase + 8 of A of the long double sine (%ld steps, "
+       "worst %.2f of the tolerance, %ld direct misses)",
+       checked, worst, bad_direct);
+    sim_release(&s);
+}
+
 int main(void)
 {
+    test_drive();
     test_energy();
     test_energy_scatterer();
     test_free_flight();
