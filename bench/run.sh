@@ -74,7 +74,8 @@ fi
 echo
 echo "== simulator: the paper's scene, dt = t_n/100, one core, every integrator and LAMMPS in the same run"
 echo "(gransim: 1 s simulated after placement, frames every 0.01 s to /dev/null; LAMMPS: bench/lammps,"
-echo " transient phase without output, 0.1 s; each run 3 times, in turn, and the fastest kept: the machine is shared)"
+echo " transient phase without output, 0.1 s; 5 rounds, in turn, jump run before, between and after plain and"
+echo " skip in each, and the fastest of each kept: the machine is shared, and its speed drifts over seconds)"
 printf '%-5s %-4s %9s %9s %9s %9s %9s %9s %8s %9s %9s %11s %9s\n' phi N "plain ns" "skip ns" "jump ns" "plain s/s" \
     "jump s/s" "pl/jump" "contact%" "searched%" "1/contact" "LAMMPS s/s" "L/jump"
 best() { # the line of stdin whose field 2 is least
@@ -91,8 +92,8 @@ for pair in "0.15 252" "0.35 588"; do
     set -- $pair
     phi=$1 n=$2
     rm -f "$D/sim-plain" "$D/sim-skip" "$D/sim-jump" "$D/sim-lammps"
-    for round in 1 2 3; do
-        for integ in plain skip jump; do
+    for round in 1 2 3 4 5; do
+        for integ in jump plain jump skip jump; do
             echo "$(sim "$n" $integ)" >>"$D/sim-$integ"
         done
         if command -v lmp >/dev/null 2>&1; then
