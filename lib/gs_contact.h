@@ -41,7 +41,7 @@ static inline void gs_contact(const gs_model *m, int type, double xi, const doub
     /* Capped, |F_t| = min(mu F_n, k |v_t|) with k = c m_t / dt: where the
      * cap holds (most contacts: slow slip) s = -k, and the comparison on
      * squares needs no root; only Coulomb sliding pays for |v_t|. */
-    double k = GS_FRICTION_C * m->mt[type] / m->dt;
+    double k = m->slip_gain[type];
     if (m->friction == GS_FRICTION_CAPPED && ft * ft > k * k * vts2)
         s = -k;
     else

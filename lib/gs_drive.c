@@ -9,23 +9,18 @@
  * sees the same bits as one that did not stop.
  */
 #include <math.h>
-#include <stdlib.h>
 
 #include "gs_sim.h"
 #include "gs_step.h"
 
-int gs_drive_init(gs_sim *s)
+void gs_drive_init(gs_sim *s)
 {
-    free(s->drive_tab);
-    s->drive_tab = malloc(2 * GS_DRIVE_BLOCK * sizeof(double));
-    if (!s->drive_tab) return -1;
     for (int b = 0; b < GS_DRIVE_BLOCK; b++) {
         double phi = s->m.w * ((double)b * s->m.dt);
         s->drive_tab[2 * b] = cos(phi);
         s->drive_tab[2 * b + 1] = sin(phi);
     }
     s->drive_block = UINT64_MAX;
-    return 0;
 }
 
 void gs_drive(gs_sim *s, uint64_t step, double *z, double *vz)

@@ -19,6 +19,7 @@ void gs_model_derive(gs_model *m)
         /* tangential effective mass at the contact point, with rolling:
          * 1/m_t = sum over moving bodies of 1/m + R^2/I = 3.5/m per sphere */
         m->mt[k] = k == GS_SPHERE ? m->mass / 7 : m->mass / 3.5;
+        m->slip_gain[k] = GS_FRICTION_C * m->mt[k] / m->dt;
         double le = log(m->en[k]);
         m->kappa[k] = m->meff[k] * (GS_PI * GS_PI + le * le) / (m->tn * m->tn);
         m->gamma[k] = -2 * m->meff[k] * le / m->tn;

@@ -62,6 +62,7 @@ typedef struct {
     double radius, mass, inertia;      /* R = sigma/2, m, I = m sigma^2 / 10 */
     double meff[GS_NTYPES];            /* m/2 sphere-sphere, m otherwise */
     double mt[GS_NTYPES];              /* tangential effective mass (friction cap) */
+    double slip_gain[GS_NTYPES];       /* the cap's |F_t| / |v_t|: GS_FRICTION_C m_t / dt */
     double kappa[GS_NTYPES], gamma[GS_NTYPES];
     double w;                          /* drive angular frequency 2 pi f */
     double rc_scat;                    /* contact distance sphere-scatterer */

@@ -84,7 +84,9 @@ int gs_sim_init(gs_sim *s)
     size_t ncell = (size_t)s->ns * s->ns;
     s->sgrid_start = xcalloc(ncell + 1, sizeof(uint32_t), &bad);
     s->sgrid = xcalloc(nsub, sizeof *s->sgrid, &bad);
-    if (bad || gs_drive_init(s)) return -1;
+    s->drive_tab = xcalloc(2 * GS_DRIVE_BLOCK, sizeof(double), &bad);
+    if (bad) return -1;
+    gs_drive_init(s);
     /* counting sort of scatterers by cell (stable: index order within a cell) */
     uint32_t *count = calloc(ncell + 1, sizeof(uint32_t));
     if (!count) return -1;

@@ -69,9 +69,9 @@ static inline int gs_grain_finite(const gs_sim *s, uint32_t i)
     return isfinite(a[0] + a[1] + a[2] + w[0] + w[1] + w[2]);
 }
 /* The floor's height and speed at step `step` (gs_drive.c), a function of
- * the step alone; gs_drive_init makes its table from the model (0, or -1
- * out of memory). */
-int gs_drive_init(gs_sim *s);
+ * the step alone; gs_drive_init fills its table (allocated by gs_sim_init)
+ * from the model. */
+void gs_drive_init(gs_sim *s);
 void gs_drive(gs_sim *s, uint64_t step, double *z, double *vz);
 /* Zero the forces and torques of the touched grains, for the next step. */
 void gs_clear_touched_forces(gs_sim *s);
