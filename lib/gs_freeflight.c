@@ -162,7 +162,9 @@ double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf)
  * with S0 = sqrt(2E/m) now.  A grain in free flight has |v(t + tau)| <= |v| +
  * g tau.  So the gap closes by at most (S0 + A w + |v_i|) tau + (G + g)
  * tau^2/2, whatever the neighbour's plate and scatterer contacts do; only a
- * grain-grain contact (which wakes its neighbours) can break this.  S0 gets
+ * grain-grain contact, or a plate contact under the centre law of plate
+ * friction (which spins a grain up and can add energy), breaks this: either
+ * marks the grain unbounded and wakes its neighbours.  S0 gets
  * 5% of margin for the integrator's energy error (of order (dt/t_n)^2). */
 static double energy_free_time(const gs_sim *s, double gap, double speed_i, uint32_t j, const double *vj, double vzf)
 {
@@ -190,7 +192,7 @@ double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int
     const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
     for (uint32_t q = 0; q < s->g[i].nb_count && te > 0; q++) {
         uint32_t j = list[q].j;
-        if (s->g[j].sphere_touched) return *relies = 0, 0.0;
+        if (s->g[j].unbounded) return *relies = 0, 0.0;
         double xj[3], vj[3], d[3];
         gs_current(s, j, xj, vj);
         double r = pair_sep(&list[q], x, xj, d), gap = r - s->m.sigma - slack(&s->m);

@@ -12,7 +12,8 @@
  *   - when its certificate runs out: its state one step before is computed
  *     from the anchor, and the step moves and searches it as any grain;
  *   - when a neighbour has a grain-grain contact (nothing then bounds where
- *     it goes), or any contact if the certificate counted on that
+ *     it goes; likewise a plate contact under the centre law of plate
+ *     friction, which can add energy), or any contact if the certificate counted on that
  *     neighbour's free flight (its relies flag): its state now is computed,
  *     its scatterer list refreshed if it moved too far, and it is searched
  *     from the next step on;
@@ -200,9 +201,10 @@ static void certify(gs_sim *s, double zf, double vzf)
     for (uint32_t t = 0; t < s->ntouched; t++) {
         uint32_t i = s->tlist[t];
         s->g[i].mark = 1;
-        /* a grain-grain contact breaks every bound on where i goes; any
-         * contact breaks the free flight some certificates count on */
-        int sph = s->g[i].sphere_touched;
+        /* a grain-grain contact (or a centre-law plate contact) breaks
+         * every bound on where i goes; any contact breaks the free flight
+         * some certificates count on */
+        int sph = s->g[i].unbounded;
         const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
         for (uint32_t q = 0; q < s->g[i].nb_count; q++) {
             uint32_t j = list[q].j;

@@ -51,6 +51,14 @@ enum {
     GS_FRICTION_PURE = 1    /* F_t = -mu |F_n| v_t/|v_t| always: chatters at v_t ~ 0 */
 };
 
+/* Which velocity the floor's and the ceiling's friction acts on (see
+ * doc/model.md, "Plate friction: two readings").  The torque is (-R n) x F_t
+ * under both. */
+enum {
+    GS_PLATE_CONTACT = 0, /* the contact point's, v - R w x n: rigid-body mechanics (default) */
+    GS_PLATE_CENTRE = 1   /* the grain's centre, v: what the paper's figures follow; not energy-consistent */
+};
+
 typedef struct {
     /* parameters, as given */
     double L, sigma, density, gap, freq, amplitude, gravity, tn, dt;
@@ -58,6 +66,7 @@ typedef struct {
     double mu[GS_NTYPES];
     double sigma_hs;        /* scatterer diameter */
     int friction;
+    int plate_friction;     /* GS_PLATE_CONTACT or GS_PLATE_CENTRE */
     /* derived */
     double radius, mass, inertia;      /* R = sigma/2, m, I = m sigma^2 / 10 */
     double meff[GS_NTYPES];            /* m/2 sphere-sphere, m otherwise */

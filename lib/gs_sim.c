@@ -141,8 +141,12 @@ static int note(gs_sim *s, int type, double xi, uint32_t i, uint32_t j)
     if (!s->g[i].touched) s->g[i].touched = 1, s->eel[i] = 0, s->tlist[s->ntouched++] = i;
     if (type == GS_SPHERE && !s->g[j].touched) s->g[j].touched = 1, s->eel[j] = 0, s->tlist[s->ntouched++] = j;
     if (s->jump) { /* what the jump integrator's energy bound needs (gs_freeflight.c) */
-        if (type == GS_SPHERE) s->g[i].sphere_touched = s->g[j].sphere_touched = 1;
+        if (type == GS_SPHERE) s->g[i].unbounded = s->g[j].unbounded = 1;
         else s->eel[i] += 0.5 * s->m.kappa[type] * xi * xi;
+        /* friction on the centre's velocity spins a grain up past rolling
+         * and so can add energy (doc/model.md): the energy bound fails for
+         * it as for a grain-grain contact */
+        if (type >= GS_FLOOR && s->m.plate_friction == GS_PLATE_CENTRE) s->g[i].unbounded = 1;
     }
     if (xi > s->max_overlap_frac * s->m.sigma && !s->fail.code) {
         s->fail = (gs_failure){GS_EOVERLAP, s->s.step, i, j, type, xi};
@@ -202,17 +206,20 @@ void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
     double *F = s->wk[i].force, *T = s->wk[i].torque;
     double R = m->radius;
     double h = x[2] - zf; /* height above the floor plane */
+    /* the plates' friction acts on the contact point's velocity, or on the
+     * centre's (GS_PLATE_CENTRE: R w x n left out) */
+    double Rp = m->plate_friction == GS_PLATE_CENTRE ? 0 : R;
     if (h < R) {
         double n[3] = {0, 0, 1};
         /* v_rel = v - R w x n - (0, 0, vzf); w x n = (w_y, -w_x, 0) */
-        double vrel[3] = {v[0] - R * w[1], v[1] + R * w[0], v[2] - vzf};
+        double vrel[3] = {v[0] - Rp * w[1], v[1] + Rp * w[0], v[2] - vzf};
         gs_contact(m, GS_FLOOR, R - h, n, vrel, F, T);
         note(s, GS_FLOOR, R - h, i, 0);
     }
     double hc = zf + m->gap - x[2];
     if (hc < R) {
         double n[3] = {0, 0, -1};
-        double vrel[3] = {v[0] + R * w[1], v[1] - R * w[0], v[2] - vzf};
+        double vrel[3] = {v[0] + Rp * w[1], v[1] - Rp * w[0], v[2] - vzf};
         gs_contact(m, GS_CEILING, R - hc, n, vrel, F, T);
         note(s, GS_CEILING, R - hc, i, 0);
     }
@@ -237,7 +244,7 @@ void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
  * cleared those); the touched flags are cleared by the list. */
 void gs_touched_reset(gs_sim *s)
 {
-    for (uint32_t q = 0; q < s->ntouched; q++) s->g[s->tlist[q]].touched = s->g[s->tlist[q]].sphere_touched = 0;
+    for (uint32_t q = 0; q < s->ntouched; q++) s->g[s->tlist[q]].touched = s->g[s->tlist[q]].unbounded = 0;
     memcpy(s->prev_tlist, s->tlist, s->ntouched * sizeof(uint32_t));
     s->nprev = s->ntouched;
     s->ntouched = 0;

@@ -79,7 +79,8 @@ typedef struct {
     uint64_t wake, anchor;       /* jump: asleep until step wake (0: awake), in free flight from anchor */
     uint32_t scat_count, nb_count; /* the lengths of its lists */
     unsigned char touched;       /* this step */
-    unsigned char sphere_touched; /* ... by another grain */
+    unsigned char unbounded;     /* ... by a contact that may give it energy: another grain, or a
+                                  * plate under GS_PLATE_CENTRE (no bound on its speed holds) */
     unsigned char relies;        /* jump: its certificate assumed its free neighbours stay free */
     unsigned char mark;          /* scratch for one pass (busy, kept awake) */
 } gs_grain;

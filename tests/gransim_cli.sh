@@ -82,6 +82,7 @@ refused 2 "--en.*abc.*not a number" "--en abc" "${BASE[@]}" --en abc
 refused 2 '--en-plate' "--en-plate 2" "${BASE[@]}" --en-plate 2
 refused 2 '--mu' "--mu -1" "${BASE[@]}" --mu -1
 refused 2 'friction.*bogus' "--friction bogus" "${BASE[@]}" --friction bogus
+refused 2 'plate-friction.*bogus' "--plate-friction bogus" "${BASE[@]}" --plate-friction bogus
 refused 2 'restitution.*bogus' "--restitution bogus" "${BASE[@]}" --restitution bogus
 refused 2 'cannot be produced' "--restitution real --en 0.05 (below what the clamped law gives)" "${BASE[@]}" --restitution real --en 0.05
 
@@ -170,12 +171,25 @@ done
 [ -z "$bad" ]
 ok $? "in a box only two sigma-cells wide (L = 1 cm) random grains do not overlap${bad:+ ($bad)}"
 
+# ---- the plate-friction law is part of the scene -----------------------------------
+"$S" --L 4 --substrate sub.gfr --transient 0 --time 0.01 -q -o contact.gfr 2>/dev/null &&
+    "$S" --L 4 --substrate sub.gfr --transient 0 --time 0.01 -q --plate-friction centre -o centre.gfr 2>/dev/null &&
+    "$S" --L 4 --substrate sub.gfr --transient 0 --time 0.01 -q --plate-friction center -o center.gfr 2>/dev/null
+s=$?
+[ $s -eq 0 ] && [ "$(scene contact.gfr plate-friction)" = contact ] && [ "$(scene centre.gfr plate-friction)" = centre ] &&
+    [ "$(scene center.gfr plate-friction)" = centre ]
+ok $? "the scene records plate-friction: contact by default, centre (also spelt center) when asked (status $s)"
+printf 'plate-friction = centre\nL = 4\n' >pf.scene
+"$S" --scene pf.scene --substrate sub.gfr --transient 0 --time 0.01 -q -o fromscene.gfr 2>/dev/null &&
+    [ "$(scene fromscene.gfr plate-friction)" = centre ]
+ok $? "a --scene file sets plate-friction"
+
 # ---- what must work ------------------------------------------------------------------
 "$S" --help >help.out 2>&1
 s=$?
 missing=""
 for opt in L n phi sigma density gap freq amplitude gamma tn en en-scatterer en-plate restitution mu mu-sphere \
-    mu-scatterer mu-floor mu-ceiling friction gravity dt transient time every fields encoding quantum-pos quantum-vel \
+    mu-scatterer mu-floor mu-ceiling friction plate-friction gravity dt transient time every fields encoding quantum-pos quantum-vel \
     quantum-omega key-interval level seed substrate init max-overlap output checkpoint checkpoint-every resume quiet \
     scene help version; do
     grep -Eq -- "^ +(-[a-z], )?--$opt( |$)" help.out || missing="$missing --$opt"

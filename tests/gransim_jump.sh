@@ -13,7 +13,9 @@
 # T_g (vdf), D (msd + fitdiff), g(sigma) (rdf) and the VDF's tail slope for
 # c in [0.5, 1.5] (vdf --tails), the means over seeds must agree within 4
 # standard errors of their difference (the spread between seeds; a false
-# alarm once in 16,000 per quantity for Gaussian means).
+# alarm once in 16,000 per quantity for Gaussian means).  The same again
+# with plate friction on the centre's velocity (--plate-friction centre) at
+# e_n 1, where that law changes the VDF most.
 #
 # GRANSIM_JUMP_SEEDS=N and GRANSIM_JUMP_TIME=T make the long form (make
 # check-long runs 16 seeds of 8 s).
@@ -51,29 +53,38 @@ measure() {
     echo "$tg $d $g $sl"
 }
 
-bad=0
-for seed in $(seq 1 "$SEEDS"); do
-    for integ in jump skip; do
-        "$S" --L 8 --n 63 --substrate sub.gfr --seed "$seed" --transient 0.5 --time "$TIME" --every 0.01 \
-            --integrator $integ -q -o "$integ$seed.gfr" 2>"$integ$seed.err" &&
-            measure "$integ$seed" >>"$integ.txt" || { bad=1; diag "$integ$seed.err"; }
+# compare LAW ARGS...: S seeds of the scene with plate friction LAW (and
+# ARGS), jump against skip, four quantities
+compare() {
+    local law=$1 bad=0 seed integ col res mj ms se z
+    shift
+    for seed in $(seq 1 "$SEEDS"); do
+        for integ in jump skip; do
+            "$S" --L 8 --n 63 --substrate sub.gfr --seed "$seed" --transient 0.5 --time "$TIME" --every 0.01 \
+                --plate-friction "$law" "$@" --integrator $integ -q -o "$law-$integ$seed.gfr" 2>"$law-$integ$seed.err" &&
+                measure "$law-$integ$seed" >>"$law-$integ.txt" || { bad=1; diag "$law-$integ$seed.err"; }
+        done
     done
-done
-[ $bad -eq 0 ] && [ "$(wc -l <jump.txt)" -eq "$SEEDS" ] && [ "$(wc -l <skip.txt)" -eq "$SEEDS" ]
-ok $? "$SEEDS seeds of $TIME s run and measured with both integrators"
+    [ $bad -eq 0 ] && [ "$(wc -l <"$law-jump.txt")" -eq "$SEEDS" ] && [ "$(wc -l <"$law-skip.txt")" -eq "$SEEDS" ]
+    ok $? "$law law $*: $SEEDS seeds of $TIME s run and measured with both integrators"
+    names=(T_g D "g(sigma)" "VDF tail slope (c 0.5-1.5)")
+    for col in 1 2 3 4; do
+        res=$(paste "$law-jump.txt" "$law-skip.txt" | awk -v c=$col -v k="$SEEDS" '
+            { a = $c; b = $(c + 4); sa += a; sb += b; qa += a * a; qb += b * b }
+            END {
+                ma = sa / k; mb = sb / k
+                va = (qa - k * ma * ma) / (k - 1); vb = (qb - k * mb * mb) / (k - 1)
+                se = sqrt((va + vb) / k); z = se > 0 ? (ma - mb) / se : 0
+                printf "%.5g %.5g %.3g %.2f\n", ma, mb, se, z
+            }')
+        read -r mj ms se z <<<"$res"
+        awk -v z="$z" 'BEGIN { exit !(z > -4 && z < 4) }'
+        ok $? "$law law: ${names[$((col - 1))]}: jump $mj, plain $ms, difference $(awk -v z="$z" 'BEGIN { printf "%+.2f", z }') standard errors (se $se, $SEEDS seeds of $TIME s)"
+    done
+}
 
-names=(T_g D "g(sigma)" "VDF tail slope (c 0.5-1.5)")
-for col in 1 2 3 4; do
-    res=$(paste jump.txt skip.txt | awk -v c=$col -v k="$SEEDS" '
-        { a = $c; b = $(c + 4); sa += a; sb += b; qa += a * a; qb += b * b }
-        END {
-            ma = sa / k; mb = sb / k
-            va = (qa - k * ma * ma) / (k - 1); vb = (qb - k * mb * mb) / (k - 1)
-            se = sqrt((va + vb) / k); z = se > 0 ? (ma - mb) / se : 0
-            printf "%.5g %.5g %.3g %.2f\n", ma, mb, se, z
-        }')
-    read -r mj ms se z <<<"$res"
-    awk -v z="$z" 'BEGIN { exit !(z > -4 && z < 4) }'
-    ok $? "${names[$((col - 1))]}: jump $mj, plain $ms, difference $(awk -v z="$z" 'BEGIN { printf "%+.2f", z }') standard errors (se $se, $SEEDS seeds of $TIME s)"
-done
+compare contact
+# the centre law where it matters most (the VDF's central peak, Gamma 3.5,
+# e_n 1), and where its plate contacts wake neighbours (gs_sim.c, note)
+compare centre --en 1
 finish

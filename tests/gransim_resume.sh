@@ -429,7 +429,7 @@ cd .. || exit 1
 interrupted opts SIGINT 2>/dev/null
 cd opts || exit 1
 cp b.gfr orig.gfr
-for change in "--en 0.5" "--mu 0.3" "--phi 0.3" "--gamma 7.2" "--encoding quant" "--seed 2"; do
+for change in "--en 0.5" "--mu 0.3" "--phi 0.3" "--gamma 7.2" "--plate-friction centre" "--encoding quant" "--seed 2"; do
     "$S" --resume ckb --checkpoint ckb -q $change >/dev/null 2>opt.err
     s=$?
     [ $s -eq 2 ] && grep -q '^gransim: .*resum' opt.err && cmp -s b.gfr orig.gfr

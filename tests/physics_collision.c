@@ -341,12 +341,13 @@ typedef struct {
  * under gravity g (the free flight is an exact parabola in velocity
  * Verlet).  After the contact, the normal speed at the contact surface is
  * recovered exactly from the parabola: v_out^2 = v_z^2 + 2 g (z - z_s). */
-static impact plate_impact(int target, double en, double mu, double g, double vin, const double vt[2],
-                           const double w[3], double dt_per_tn)
+static impact plate_impact_law(int target, double en, double mu, double g, double vin, const double vt[2],
+                               const double w[3], double dt_per_tn, int plate_friction)
 {
     gs_sim s;
     memset(&s, 0, sizeof s);
     model_defaults(&s.m);
+    s.m.plate_friction = plate_friction;
     s.m.dt = TN / dt_per_tn;
     s.m.gravity = g;
     s.m.gap = 2;
@@ -385,14 +386,22 @@ static impact plate_impact(int target, double en, double mu, double g, double vi
     /* gravity off in the oblique tests: the velocity is final */
     for (int k = 0; k < 3; k++) r.dv[k] = v[k] - r.v0[k], r.dw[k] = s.s.w[0].omega[k] - w[k];
     double n[3] = {0, 0, target == T_CEILING ? -1 : 1};
-    /* contact-point velocity v - R w x n */
+    /* the velocity the plate's friction acts on: the contact point's, v - R
+     * w x n, or under the centre law the centre's, v */
     const double *wn = s.s.w[0].omega;
-    r.slip0[0] = vt[0] - R * (w[1] * n[2] - w[2] * n[1]);
-    r.slip0[1] = vt[1] - R * (w[2] * n[0] - w[0] * n[2]);
-    r.slip1[0] = v[0] - R * (wn[1] * n[2] - wn[2] * n[1]);
-    r.slip1[1] = v[1] - R * (wn[2] * n[0] - wn[0] * n[2]);
+    double Rs = plate_friction == GS_PLATE_CENTRE && target != T_SCAT ? 0 : R;
+    r.slip0[0] = vt[0] - Rs * (w[1] * n[2] - w[2] * n[1]);
+    r.slip0[1] = vt[1] - Rs * (w[2] * n[0] - w[0] * n[2]);
+    r.slip1[0] = v[0] - Rs * (wn[1] * n[2] - wn[2] * n[1]);
+    r.slip1[1] = v[1] - Rs * (wn[2] * n[0] - wn[0] * n[2]);
     sim_release(&s);
     return r;
+}
+
+static impact plate_impact(int target, double en, double mu, double g, double vin, const double vt[2],
+                           const double w[3], double dt_per_tn)
+{
+    return plate_impact_law(target, en, mu, g, vin, vt, w, dt_per_tn, GS_PLATE_CONTACT);
 }
 
 static void test_plates(void)
@@ -428,9 +437,17 @@ static void test_plates(void)
 
 static double norm2(const double *a) { return sqrt(a[0] * a[0] + a[1] * a[1]); }
 
-static void test_oblique_plate(void)
+/* Under the centre law (plate_friction GS_PLATE_CENTRE) the same impulse
+ * laws hold with the slip replaced by the centre's velocity relative to the
+ * plate: J_t = mu J_n against v, the spin change still (-R n) x J_t / I.
+ * The centre's velocity changes by mu (1 + e) v_in = 9.4 cm/s over the
+ * contact (its mobility is 1/m, not 3.5/m), so every case below slides
+ * throughout under both laws; the overspun case tells them apart: its slip
+ * points backwards, its centre velocity forwards. */
+static void test_oblique_plate(int law)
 {
     const double mu = 0.25, en = 0.878, vin = 20, R = SIGMA / 2;
+    const char *lawname = law == GS_PLATE_CENTRE ? "centre law: " : "";
     double mass = RHO * GS_PI * SIGMA * SIGMA * SIGMA / 6, I = mass * SIGMA * SIGMA / 10;
     /* The slip changes by 3.5 mu (1 + e) v_in = 33 cm/s over the contact:
      * every case starts with a slip of at least 60 cm/s. */
@@ -446,7 +463,9 @@ static void test_oblique_plate(void)
     };
     ode_result o = ode_contact(en, 0);
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-        impact r = plate_impact(cases[c].target, en, mu, 0, vin, cases[c].vt, cases[c].w, 100);
+        char what[160];
+        snprintf(what, sizeof what, "%s%s", lawname, cases[c].what);
+        impact r = plate_impact_law(cases[c].target, en, mu, 0, vin, cases[c].vt, cases[c].w, 100, law);
         double nz = cases[c].target == T_CEILING ? -1 : 1;
         double Jn = mass * r.dv[2] * nz; /* along n */
         double Jt[2] = {mass * r.dv[0], mass * r.dv[1]};
@@ -459,9 +478,9 @@ static void test_oblique_plate(void)
                        hypot(dw_exp[0], dw_exp[1]);
         double slid = r.slip0[0] * r.slip1[0] + r.slip0[1] * r.slip1[1];
         diag("%s: J_n = %.6e, |J_t| = %.6e, |J_t|/J_n = %.15f, dw = (%.6f, %.6f, %.6f) rad/s, slip %.2f -> %.2f cm/s",
-             cases[c].what, Jn, jt, jt / Jn, r.dw[0], r.dw[1], r.dw[2], s0, norm2(r.slip1));
+             what, Jn, jt, jt / Jn, r.dw[0], r.dw[1], r.dw[2], s0, norm2(r.slip1));
         ok(!r.rc && slid > 0 && norm2(r.slip1) > 10, "%s: slides throughout (slip %.1f -> %.1f cm/s, same direction)",
-           cases[c].what, s0, norm2(r.slip1));
+           what, s0, norm2(r.slip1));
         /* Every step applies |F_t| = mu |F_n| exactly (the cap m_t |v_t|/dt
          * is far above mu |F_n| at these slips) and the update is linear in
          * the force, so the impulses keep the ratio to rounding: about 100
@@ -470,11 +489,11 @@ static void test_oblique_plate(void)
         ok(fabs(jt / Jn - mu) < 1e-12 && dir < 1e-12,
            "%s: tangential impulse = mu x normal impulse, against the slip (|J_t|/J_n - mu = %.1e, direction %.1e; "
            "tol 1e-12)",
-           cases[c].what, jt / Jn - mu, dir);
-        ok(dwerr < 1e-12, "%s: spin change = (-R n) x J_t / I (relative error %.1e; tol 1e-12)", cases[c].what, dwerr);
+           what, jt / Jn - mu, dir);
+        ok(dwerr < 1e-12, "%s: spin change = (-R n) x J_t / I (relative error %.1e; tol 1e-12)", what, dwerr);
         /* friction does not change the normal contact: the restitution is the
          * clamped ODE's, to the second-order tolerance of test_plates */
-        ok(fabs(r.e - o.e) < 4e-4, "%s: normal restitution %.6f = clamped ODE %.6f (tol 4e-4)", cases[c].what, r.e,
+        ok(fabs(r.e - o.e) < 4e-4, "%s: normal restitution %.6f = clamped ODE %.6f (tol 4e-4)", what, r.e,
            o.e);
     }
 }
@@ -551,7 +570,8 @@ int main(void)
     test_head_on();
     test_phase();
     test_plates();
-    test_oblique_plate();
+    test_oblique_plate(GS_PLATE_CONTACT);
+    test_oblique_plate(GS_PLATE_CENTRE);
     test_oblique_pair();
     return done();
 }

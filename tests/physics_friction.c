@@ -94,15 +94,17 @@ typedef struct {
     double a_max, a_min; /* worst and least |a_x| after the transition */
     int alternates;      /* a_x changes sign every step after the transition */
     double vz_max;       /* worst |v_z| (it should stay on the floor) */
+    double spin_end;     /* R w_y at the end */
     int rc;
 } slide_result;
 
-static slide_result slide(int friction, double v0)
+static slide_result slide(int friction, double v0, int law)
 {
     gs_sim s;
     memset(&s, 0, sizeof s);
     model_defaults(&s.m);
     s.m.friction = friction;
+    s.m.plate_friction = law;
     sim_alloc(&s, 1);
     /* static overlap on the floor: kappa_floor xi = m g, MODEL.md's kappa */
     double mass = RHO * GS_PI * SIGMA * SIGMA * SIGMA / 6, R = SIGMA / 2, dt = s.m.dt;
@@ -113,13 +115,17 @@ static slide_result slide(int friction, double v0)
     slide_result r = {0};
     r.v_lo = 1e300, r.v_hi = -1e300, r.u_lo = 1e300, r.u_hi = -1e300, r.a_min = 1e300, r.alternates = 1;
     r.rc = gs_sim_init(&s) || gs_sim_prime(&s);
-    double u0 = v0, tr = 2 * v0 / (7 * MU * G);
+    /* the velocity friction acts on, and when it stops: the contact point's
+     * at t_r = 2 v0 / (7 mu g), or under the centre law the centre's at v0 /
+     * (mu g) */
+    double Rs = law == GS_PLATE_CENTRE ? 0 : R;
+    double u0 = v0, tr = law == GS_PLATE_CENTRE ? v0 / (MU * G) : 2 * v0 / (7 * MU * G);
     long kr = (long)(tr / dt), nsteps = 3 * kr, after = kr + 2000, nafter = 0;
     r.t_slip = -1;
     double aprev = 0;
     for (long k = 1; k <= nsteps && !r.rc; k++) {
         r.rc = gs_sim_step(&s);
-        double t = (double)k * dt, u = v[0] - R * w[1];
+        double t = (double)k * dt, u = v[0] - Rs * w[1];
         r.cons_err = fmax(r.cons_err, fabs(v[0] + 0.4 * R * w[1] - v0));
         r.vz_max = fmax(r.vz_max, fabs(v[2]));
         if (u > 1e-2 * u0) {
@@ -138,6 +144,7 @@ static slide_result slide(int friction, double v0)
         }
     }
     r.v_mean /= (double)nafter;
+    r.spin_end = R * w[1];
     sim_release(&s);
     return r;
 }
@@ -151,7 +158,7 @@ static void test_slide(void)
          "%.12f cm/s",
          v0, MU, tr, tr / dt, vr);
 
-    slide_result c = slide(GS_FRICTION_CAPPED, v0);
+    slide_result c = slide(GS_FRICTION_CAPPED, v0, GS_PLATE_CONTACT);
 #ifdef GS_FRICTION_C
     diag("capped law: gain c = GS_FRICTION_C = %g", (double)GS_FRICTION_C);
 #endif
@@ -192,7 +199,7 @@ static void test_slide(void)
              "it: the trapezoid cancels it); c < 1 damps it",
              c.a_max, 100 * c.a_max / (MU * G));
 
-    slide_result p = slide(GS_FRICTION_PURE, v0);
+    slide_result p = slide(GS_FRICTION_PURE, v0, GS_PLATE_CONTACT);
     double du = 3.5 * MU * G * dt; /* slip change per step at full Coulomb force */
     diag("pure: worst sliding-line error %.2e cm/s, conservation %.2e; after the transition v in [%.12f, %.12f], "
          "mean %.12f, slip in [%.3e, %.3e] cm/s (frozen), |a_x| in [%.6g, %.6g] cm/s^2%s",
@@ -212,6 +219,43 @@ static void test_slide(void)
        "pure: rolls at 5 v0/7 within mu g dt (v - 5 v0/7 = %+.2e, bound %.2e cm/s)", p.v_mean - vr, MU * G * dt);
     ok(p.alternates && fabs(p.a_min / (MU * G) - 1) < 1e-9 && fabs(p.a_max / (MU * G) - 1) < 1e-9,
        "pure: chatters at the Coulomb force, as the law says: a_x = -+mu g alternating every step");
+}
+
+/* ---- 4b. sliding until stopped: plate friction on the centre's velocity ----
+ *
+ * Under the centre law (GS_PLATE_CENTRE) the floor's friction opposes v, not
+ * the slip v - R w_y: the sliding lines are the same, v = v0 - mu g t and R
+ * w_y = (5/2) mu g t, and so is the conservation law v + (2/5) R w_y = v0
+ * (the torque is still (-R n) x F_t), but the force lasts until v itself
+ * vanishes, at t_s = v0 / (mu g).  The grain then stands still spinning at
+ * R w_y = (5/2) v0: its energy went from m v0^2 / 2 to I w^2 / 2 = (5/4) m
+ * v0^2, 2.5 times more.  This is the law's energy inconsistency
+ * (doc/model.md).  The capped force relaxes v with gain c m_t / m = 0.029 a
+ * step once it binds (below a few 1e-3 cm/s): 2000 steps bring it to
+ * rounding. */
+static void test_slide_centre(void)
+{
+    const double v0 = 50, dt = TN / 100;
+    double ts = v0 / (MU * G), t_slip = (1 - 1e-2) * v0 / (MU * G);
+    diag("centre law: sliding grain, v0 = %g cm/s, stops at t_s = v0/(mu g) = %.9f s (%.1f steps), spinning at R w_y "
+         "= 5 v0/2 = %g cm/s", v0, ts, ts / dt, 2.5 * v0);
+    slide_result c = slide(GS_FRICTION_CAPPED, v0, GS_PLATE_CENTRE);
+    diag("centre law: worst sliding-line error %.2e, v = 1e-2 v0 at %.9f s (analytic %.9f), conservation %.2e; after: v "
+         "in [%.3e, %.3e], R w_y = %.12f",
+         c.slide_err, c.t_slip, t_slip, c.cons_err, c.v_lo, c.v_hi, c.spin_end);
+    ok(!c.rc && c.vz_max < 1e-9, "centre law: the run finishes, the grain stays on the floor (|v_z| <= %.1e cm/s)",
+       c.vz_max);
+    /* the same rounding budget as the contact law's lines (test_slide) */
+    ok(c.slide_err < 2e-9, "centre law: while sliding v = v0 - mu g t and R w_y = (5/2) mu g t (worst error %.1e cm/s; "
+                           "tol 2e-9)", c.slide_err);
+    ok(c.t_slip >= t_slip && c.t_slip - t_slip <= dt,
+       "centre law: v reaches 1e-2 v0 within a step of (1 - 1e-2) v0/(mu g) (%.9f s vs %.9f s), not at the contact "
+       "law's 2 v0/(7 mu g)", c.t_slip, t_slip);
+    ok(c.cons_err < 2e-9, "centre law: v + (2/5) R w_y = v0 at every step (worst %.1e cm/s; tol 2e-9)", c.cons_err);
+    ok(c.u_max < 1e-12, "centre law: stands still after t_s + 2000 dt (|v_x| <= %.1e cm/s; tol 1e-12)", c.u_max);
+    ok(fabs(c.spin_end - 2.5 * v0) < 2e-9,
+       "centre law: left spinning at R w_y = 5 v0/2 (off by %.1e cm/s; tol 2e-9): energy 2.5 times the initial",
+       c.spin_end - 2.5 * v0);
 }
 
 /* ---- 5. at rest in the hollow of three scatterers ---- */
@@ -323,6 +367,7 @@ static void test_hollow(void)
 int main(void)
 {
     test_slide();
+    test_slide_centre();
     test_hollow();
     return done();
 }

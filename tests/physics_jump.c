@@ -4,8 +4,10 @@
  *    state is computed from its anchor and checked, by brute force against
  *    every plate, scatterer and grain, for an overlap: one would be a contact
  *    the integrator missed.  Scenes: the paper's law at Gamma 1, 3.5, 7.2 and 20,
- *    e_n 0.36 and 1, with and without scatterers, dense and dilute, and with
- *    the pure Coulomb law, whose chatter must not defeat the energy bound.
+ *    e_n 0.36 and 1, with and without scatterers, dense and dilute, with
+ *    the pure Coulomb law, whose chatter must not defeat the energy bound,
+ *    and with plate friction on the centre's velocity, which can add
+ *    energy (its plate contacts must wake the neighbours).
  * 2. Only rounding differs.  From one initial state, the jump and plain runs
  *    are compared step by step; so are two plain runs whose initial x differ
  *    by one ulp.  Both differences start at rounding level and grow with the
@@ -41,7 +43,8 @@ typedef struct {
     uint32_t n, nsub;
     int jump;
     unsigned seed;
-    int pure; /* the pure Coulomb law instead of the capped one */
+    int pure;   /* the pure Coulomb law instead of the capped one */
+    int centre; /* plate friction on the centre's velocity (GS_PLATE_CENTRE) */
 } scene;
 
 static void setup(gs_sim *s, const scene *sc, int jump)
@@ -62,6 +65,7 @@ static void setup(gs_sim *s, const scene *sc, int jump)
     for (int k = 0; k < GS_NTYPES; k++) m->mu[k] = GS_PAPER_MU;
     m->sigma_hs = SIGMA_HS;
     m->friction = sc->pure ? GS_FRICTION_PURE : GS_FRICTION_CAPPED;
+    m->plate_friction = sc->centre ? GS_PLATE_CENTRE : GS_PLATE_CONTACT;
     uint32_t n = sc->n;
     sim_alloc(s, n);
     s->jump = jump;
@@ -238,6 +242,11 @@ int main(void)
         {"Gamma 20, e_n 0.36 (the plates at 52 cm/s)", 4, 20.0, 0.36, 24, 150, 1, 17, 0},
         {"Gamma 20, e_n 1, no scatterers", 4, 20.0, 1.0, 24, 0, 1, 18, 0},
         {"Gamma 3.5, e_n 0.36, the pure Coulomb law (chatter)", 4, 3.5, 0.36, 24, 150, 1, 19, 1},
+        /* the centre law spins grains up at the plates and can add energy:
+         * its plate contacts must break the energy bound */
+        {"Gamma 7.2, e_n 1, plate friction on the centre", 4, 7.2, 1.0, 24, 150, 1, 20, 0, 1},
+        {"Gamma 3.5, e_n 1, plate friction on the centre", 4, 3.5, 1.0, 24, 150, 1, 21, 0, 1},
+        {"Gamma 20, e_n 0.36, no scatterers, plate friction on the centre", 4, 20.0, 0.36, 24, 0, 1, 22, 0, 1},
     };
     int ns = (int)(sizeof scenes / sizeof scenes[0]);
     for (int q = 0; q < ns; q++) test_certificates(&scenes[q], 100000);

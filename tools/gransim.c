@@ -51,6 +51,7 @@ static const gt_param params[] = {
     {"mu-floor", GT_NUM, NULL, "", "friction sphere-floor (default: --mu)", 0},
     {"mu-ceiling", GT_NUM, NULL, "", "friction sphere-ceiling (default: --mu)", 0},
     {"friction", GT_STR, "capped", "", "capped: |F_t| <= 0.1 m_t |v_t| / dt, so sliding stops without chatter; pure: the plain Coulomb law", 0},
+    {"plate-friction", GT_STR, "contact", "", "which velocity the floor's and ceiling's friction acts on: contact (the contact point's, v - R w x n: rigid-body mechanics) or centre (the grain's centre, v: gives the paper's VDF peak, not energy-consistent)", 0},
     {"gravity", GT_NUM, "981", "cm/s^2", "gravitational acceleration", 0},
     {"dt", GT_NUM, NULL, "s", "time step (default t_n/100)", 0},
     {"transient", GT_NUM, "10", "s", "simulated time before recording starts", 0},
@@ -232,6 +233,10 @@ static void resolve(run *r, const gt_opts *o)
     if (!strcmp(fr, "capped")) m->friction = GS_FRICTION_CAPPED;
     else if (!strcmp(fr, "pure")) m->friction = GS_FRICTION_PURE;
     else gt_usage("--friction: 'capped' or 'pure', not '%s'", fr);
+    const char *pf = gt_str(o, "plate-friction");
+    if (!strcmp(pf, "contact")) m->plate_friction = GS_PLATE_CONTACT;
+    else if (!strcmp(pf, "centre") || !strcmp(pf, "center")) m->plate_friction = GS_PLATE_CENTRE, pf = "centre";
+    else gt_usage("--plate-friction: 'contact' or 'centre', not '%s'", pf);
     gs_model_derive(m);
 
     /* grains */
@@ -297,6 +302,7 @@ static void resolve(run *r, const gt_opts *o)
     put_num(r, "mu-floor", m->mu[GS_FLOOR]);
     put_num(r, "mu-ceiling", m->mu[GS_CEILING]);
     put_str(r, "friction", fr);
+    put_str(r, "plate-friction", pf);
     /* jump rounds differently from plain and skip (which give the same bits):
      * a resumed run must go on with the same integrator */
     const char *integ = gt_str(o, "integrator");
@@ -917,6 +923,9 @@ int main(int argc, char **argv)
     if (gt_str(&o, "resume")) {
         read_checkpoint(gt_str(&o, "resume"), &ck);
         ckp = &ck;
+        /* a checkpoint from before --plate-friction ran the contact law */
+        if (!gf_scene_get(ck.scene, "plate-friction") && gf_scene_set(ck.scene, "plate-friction", "contact"))
+            gt_die("out of memory");
         apply_checkpoint_scene(&o, ck.scene);
         /* checkpoint as often as the run that wrote the checkpoint did */
         for (int i = 0; params[i].key; i++)
