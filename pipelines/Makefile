@@ -1,11 +1,16 @@
 # pipelines/Makefile -- the paper's figures 1-11 from scratch, with make.
 #
-#   make -C pipelines [PRESET=quick|paper] [-j N]   every figure and the report
+#   make -C pipelines [PRESET=quick|paper] [PLATE_FRICTION=contact|centre] [-j N]
+#                                                   every figure and the report
+#   make -C pipelines runs                          the trajectories alone
 #   make -C pipelines jobs                          the simulation job list, one command a line
-#   make -C pipelines report                        pipelines/REPORT.md from the data
+#   make -C pipelines report                        OUT/REPORT.md from the data
 #
-# Targets are real files under out/PRESET/: substrates, trajectories, analysis
-# tables, figures.  A trajectory depends only on its own parameters (a
+# Targets are real files under out/PRESET/ (out/PRESET-centre/ for the centre
+# law of plate friction): substrates, trajectories, analysis tables, figures,
+# the report.  Nothing tracked is ever written: results are committed by
+# copying them (make results).  A run interrupted at any moment resumes from
+# its own checkpoint when make runs again (run.sh).  A trajectory depends only on its own parameters (a
 # one-line args file rewritten only when its content changes) and on the
 # simulator itself (a checksum of the binary, likewise), so editing an
 # analysis option reruns only the analysis.  Runs are independent targets:
@@ -17,9 +22,24 @@
 PRESET ?= quick
 include presets/$(PRESET).mk
 BIN ?= $(abspath ../build/bin)
+# the simulator and the substrate generator apart from the analysis tools, so
+# that stored trajectories can be analysed by newer tools without rerunning
+# them (a trajectory depends on the checksum of GRANSIM)
+GRANSIM ?= $(BIN)/gransim
+MKSUBSTRATE ?= $(BIN)/mksubstrate
+# simulated seconds between a run's checkpoints: what an interruption costs
+CHECKPOINT_EVERY ?= 1
+# which velocity the plates' friction acts on (gransim --plate-friction)
+PLATE_FRICTION ?= contact
+ifeq ($(PLATE_FRICTION),contact)
 OUT ?= out/$(PRESET)
+else
+OUT ?= out/$(PRESET)-$(PLATE_FRICTION)
+endif
+# absolute, so that a checkpoint's paths hold from any directory
+override OUT := $(abspath $(OUT))
 # set before `all` names it as a prerequisite
-REPORT ?= REPORT.md
+REPORT ?= $(OUT)/REPORT.md
 SHELL := /bin/sh
 
 # ---- parameters in plain view -------------------------------------------
@@ -31,39 +51,58 @@ PHI_LOW := $(word 1,$(NS))
 PHI_MID := $(word 2,$(NS))
 PHI_HIGH := $(word 5,$(NS))
 FIG6_ENS := 0.66 1.0
+# runs without ceiling friction: figure 6's, and e_n 0.36, of which the paper
+# says "even stronger deviations are found" (not shown in its figure)
+MC0_ENS := 0.36 $(FIG6_ENS)
 
 # ---- change detection: files whose content, not mtime, is what matters ---
 # write_if_changed FILE,TEXT: rewrite FILE only when TEXT differs.
 write_if_changed = $(shell mkdir -p $(dir $(1)); printf '%s\n' '$(2)' | cmp -s - $(1) 2>/dev/null || printf '%s\n' '$(2)' > $(1))
 SIM_STAMP := $(OUT)/stamps/gransim.sum
 SUB_STAMP := $(OUT)/stamps/mksubstrate.sum
-$(call write_if_changed,$(SIM_STAMP),$(shell cksum < $(BIN)/gransim 2>/dev/null))
-$(call write_if_changed,$(SUB_STAMP),$(shell cksum < $(BIN)/mksubstrate 2>/dev/null))
+$(call write_if_changed,$(SIM_STAMP),$(shell cksum < $(GRANSIM) 2>/dev/null))
+$(call write_if_changed,$(SUB_STAMP),$(shell cksum < $(MKSUBSTRATE) 2>/dev/null))
 
 # ---- the runs -------------------------------------------------------------
-# A run is named G<Gamma>-e<e_n>-n<N>[-mc0]-r<realisation>.
+# A run is named G<Gamma>-e<e_n>-n<N>[-mc0][-t<time>][-L<side>]-r<realisation>:
+# -mc0 without ceiling friction (figure 6), -t80 the long runs and -L22.63
+# the larger box of the paper's checks of the Einstein law.
 
 GAMMA_OF_A = $(word $(2),$(GAMMAS))
 RUNS :=
-# run_template NAME,A,EN,N,R,EXTRA
+# the box of a run: BOX empty for the study's (L, subs/), big for the larger one
+box_L = $(if $(1),$(BIG_L),$(L))
+sub_of = $(OUT)/subs$(if $(2),-$(2))/sub-$(1).gfr
+# run_template NAME,A,EN,N,R,EXTRA,TIME,BOX
 define run_template
 RUNS += $(1)
-$(call write_if_changed,$(OUT)/args/$(1).args,--L $(L) --n $(4) --amplitude $(2) --freq $(FREQ) --en $(3) $(6) --transient $(TRANSIENT) --time $(TIME) --every $(EVERY) --seed $(5))
-$(OUT)/runs/$(1).gfr: $(OUT)/subs/sub-$(5).gfr $(OUT)/args/$(1).args $(SIM_STAMP)
+$(call write_if_changed,$(OUT)/args/$(1).args,--L $(call box_L,$(8)) --n $(4) --amplitude $(2) --freq $(FREQ) --en $(3) $(6) --plate-friction $(PLATE_FRICTION) --transient $(TRANSIENT) --time $(7) --every $(EVERY) --seed $(5))
+$(OUT)/runs/$(1).gfr: $(call sub_of,$(5),$(8)) $(OUT)/args/$(1).args $(SIM_STAMP)
 	@mkdir -p $$(@D)
-	$(BIN)/gransim --substrate $(OUT)/subs/sub-$(5).gfr $$$$(cat $(OUT)/args/$(1).args) --quiet -o $$@.tmp
-	@mv $$@.tmp $$@
+	sh run.sh $(GRANSIM) $$@ $(call sub_of,$(5),$(8)) $(OUT)/args/$(1).args $(CHECKPOINT_EVERY)
 endef
 
 $(foreach a,1 2,$(foreach e,$(ENS),$(foreach n,$(NS),$(foreach r,$(REALISATIONS),\
-  $(eval $(call run_template,G$(word $(a),$(GAMMAS))-e$(e)-n$(n)-r$(r),$(word $(a),$(AMPLITUDES)),$(e),$(n),$(r),))))))
+  $(eval $(call run_template,G$(word $(a),$(GAMMAS))-e$(e)-n$(n)-r$(r),$(word $(a),$(AMPLITUDES)),$(e),$(n),$(r),,$(TIME),))))))
 # figure 6: no friction with the ceiling
-$(foreach e,$(FIG6_ENS),$(foreach r,$(REALISATIONS),\
-  $(eval $(call run_template,G$(word 1,$(GAMMAS))-e$(e)-n$(PHI_MID)-mc0-r$(r),$(word 1,$(AMPLITUDES)),$(e),$(PHI_MID),$(r),--mu-ceiling 0))))
+$(foreach e,$(MC0_ENS),$(foreach r,$(REALISATIONS),\
+  $(eval $(call run_template,G$(word 1,$(GAMMAS))-e$(e)-n$(PHI_MID)-mc0-r$(r),$(word 1,$(AMPLITUDES)),$(e),$(PHI_MID),$(r),--mu-ceiling 0,$(TIME),))))
+# The paper's checks of the Einstein law (section "Diffusion"): longer runs
+# of a few points (LONG_SETS: Gamma index, e_n, phi index) and one point in
+# a larger box (BIG_SETS, N from BIG_NS), with realisations of their own.
+set_word = $(word $(2),$(subst :, ,$(1)))
+$(foreach p,$(LONG_SETS),$(foreach r,$(LONG_REALISATIONS),\
+  $(eval $(call run_template,G$(word $(call set_word,$(p),1),$(GAMMAS))-e$(call set_word,$(p),2)-n$(word $(call set_word,$(p),3),$(NS))-t$(LONG_TIME)-r$(r),$(word $(call set_word,$(p),1),$(AMPLITUDES)),$(call set_word,$(p),2),$(word $(call set_word,$(p),3),$(NS)),$(r),,$(LONG_TIME),))))
+$(foreach p,$(BIG_SETS),$(foreach r,$(BIG_REALISATIONS),\
+  $(eval $(call run_template,G$(word $(call set_word,$(p),1),$(GAMMAS))-e$(call set_word,$(p),2)-n$(word $(call set_word,$(p),3),$(BIG_NS))-L$(BIG_L)-r$(r),$(word $(call set_word,$(p),1),$(AMPLITUDES)),$(call set_word,$(p),2),$(word $(call set_word,$(p),3),$(BIG_NS)),$(r),,$(TIME),big))))
 
 $(OUT)/subs/sub-%.gfr: $(SUB_STAMP)
 	@mkdir -p $(@D)
-	$(BIN)/mksubstrate --L $(L) --n $(N_SCATTERERS) --seed $* --quiet -o $@.tmp
+	$(MKSUBSTRATE) --L $(L) --n $(N_SCATTERERS) --seed $* --quiet -o $@.tmp
+	@mv $@.tmp $@
+$(OUT)/subs-big/sub-%.gfr: $(SUB_STAMP)
+	@mkdir -p $(@D)
+	$(MKSUBSTRATE) --L $(BIG_L) --n $(BIG_N_SCATTERERS) --seed $* --quiet -o $@.tmp
 	@mv $@.tmp $@
 
 RUN_FILES := $(RUNS:%=$(OUT)/runs/%.gfr)
@@ -108,7 +147,7 @@ $(OUT)/tables/rdf-$(1).txt: $$($(1)_RUNS) $(OUT)/stamps/rdf.opts
 	$(BIN)/rdf --ensemble $(RDF_OPTS) -o $$@ $$($(1)_RUNS)
 endef
 $(foreach g,$(GAMMAS),$(foreach e,$(ENS),$(foreach n,$(NS),$(eval $(call point_template,G$(g)-e$(e)-n$(n))))))
-$(foreach e,$(FIG6_ENS),$(eval $(call point_template,G$(word 1,$(GAMMAS))-e$(e)-n$(PHI_MID)-mc0)))
+$(foreach e,$(MC0_ENS),$(eval $(call point_template,G$(word 1,$(GAMMAS))-e$(e)-n$(PHI_MID)-mc0)))
 TABLES := $(foreach p,$(POINTS),$(OUT)/tables/msd-$(p).txt $(OUT)/tables/D-$(p).txt $(OUT)/tables/vdf-$(p).txt $(OUT)/tables/rdf-$(p).txt)
 
 # ---- figures: a PNG and the data table beside it ---------------------------
@@ -240,9 +279,11 @@ runs: $(RUN_FILES)
 # for GNU parallel over ssh hosts or a Slurm array (see README.md).  Paths are
 # relative to pipelines/; jobs whose trajectory exists are left out.
 jobs:
-	@for run in $(RUNS); do r=$${run##*-r}; sub=$(OUT)/subs/sub-$$r.gfr; out=$(OUT)/runs/$$run.gfr; \
+	@for run in $(RUNS); do r=$${run##*-r}; out=$(OUT)/runs/$$run.gfr; \
+	  case $$run in *-L$(BIG_L)-*) subs=$(OUT)/subs-big; sl=$(BIG_L); sn=$(BIG_N_SCATTERERS);; \
+	    *) subs=$(OUT)/subs; sl=$(L); sn=$(N_SCATTERERS);; esac; sub=$$subs/sub-$$r.gfr; \
 	  [ -s $$out ] && continue; \
-	  echo "mkdir -p $(OUT)/subs $(OUT)/runs && { [ -s $$sub ] || { $(BIN)/mksubstrate --L $(L) --n $(N_SCATTERERS) --seed $$r --quiet -o $$sub.\$$\$$ && mv $$sub.\$$\$$ $$sub; }; } && $(BIN)/gransim --substrate $$sub $$(cat $(OUT)/args/$$run.args) --quiet -o $$out.tmp && mv $$out.tmp $$out"; done
+	  echo "mkdir -p $$subs $(OUT)/runs && { [ -s $$sub ] || { $(MKSUBSTRATE) --L $$sl --n $$sn --seed $$r --quiet -o $$sub.\$$\$$ && mv $$sub.\$$\$$ $$sub; }; } && sh run.sh $(GRANSIM) $$out $$sub $(OUT)/args/$$run.args $(CHECKPOINT_EVERY)"; done
 
 clean:
 	rm -rf $(OUT)

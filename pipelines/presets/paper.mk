@@ -18,3 +18,19 @@ EVERY := 0.01
 MSD_MAX_LAG := 10
 FIT_FROM := 2
 FIT_TO := 8
+# The paper's checks of the Einstein law (section "Diffusion": "sets of
+# longer runs (80 s) for three different sets of parameters, and one set of
+# runs for a bigger system (L = 16 sqrt 2 = 22.63 cm)").  The paper does not
+# say which sets: three that span the study, as Gamma index:e_n:phi index
+# (Gamma 3.5 e_n 0.36 phi 0.15, Gamma 7.2 e_n 1 phi 0.15, Gamma 3.5 e_n 0.66
+# phi 0.35), 10 realisations each of their own (seeds 11-20), 10 s + 80 s.
+LONG_TIME := 80
+LONG_SETS := 1:0.36:1 2:1.0:1 1:0.66:5
+LONG_REALISATIONS := 11 12 13 14 15 16 17 18 19 20
+# The larger box: twice the area, N and the scatterers doubled to keep phi
+# and phi_hs (8200 scatterers), for Gamma 3.5 e_n 0.36 phi 0.15 (seeds 21-30).
+BIG_L := 22.63
+BIG_N_SCATTERERS := 8200
+BIG_NS := 504 672 840 1008 1176
+BIG_SETS := 1:0.36:1
+BIG_REALISATIONS := 21 22 23 24 25 26 27 28 29 30

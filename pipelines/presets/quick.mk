@@ -18,3 +18,12 @@ EVERY := 0.01
 MSD_MAX_LAG := 2
 FIT_FROM := 0.5
 FIT_TO := 2
+# the checks of the Einstein law, scaled the same way (presets/paper.mk)
+LONG_TIME := 10
+LONG_SETS := 1:0.36:1 2:1.0:1 1:0.66:5
+LONG_REALISATIONS := 11 12
+BIG_L := 11.31
+BIG_N_SCATTERERS := 2050
+BIG_NS := 126 168 210 252 294
+BIG_SETS := 1:0.36:1
+BIG_REALISATIONS := 21 22

@@ -14,3 +14,12 @@ EVERY := 0.01
 MSD_MAX_LAG := 0.1
 FIT_FROM := 0.03
 FIT_TO := 0.1
+# the checks of the Einstein law: the plumbing only
+LONG_TIME := 0.6
+LONG_SETS := 1:0.36:1
+LONG_REALISATIONS := 11 12
+BIG_L := 5.66
+BIG_N_SCATTERERS := 512
+BIG_NS := 20 30 40 50 60
+BIG_SETS := 1:0.36:1
+BIG_REALISATIONS := 21 22
