@@ -64,6 +64,7 @@ static const gt_param params[] = {
     {"stream", GT_FLAG, NULL, "", "bounded memory: log-spaced lags by a multiple-tau scheme", 0},
     {"ensemble", GT_FLAG, NULL, "", "each argument (or comma-joined file group) is one realisation", 0},
     {"per-grain", GT_STR, NULL, "", "also write each grain's MSD at every lag to this file", 0},
+    {"vacf", GT_FLAG, NULL, "", "the velocity autocorrelation <v(t0).v(t0+tau)> of the horizontal velocity instead, from lag 0, with half its running integral (the Green-Kubo D)", 0},
     {"max-memory", GT_NUM, "4096", "MB", "refuse to hold more positions than this (full modes)", 0},
     {NULL}};
 
@@ -105,6 +106,7 @@ typedef struct {
     int have_maxlag;
     double maxlag;     /* s */
     int per_grain;
+    int vacf;          /* velocities' autocorrelation instead of the MSD */
     double max_bytes;
 } config;
 
@@ -196,19 +198,20 @@ static long lag_limit(const config *c, long T, double dt, const char *name)
 
 /* ---- reading --------------------------------------------------------------- */
 
-static gf_reader *open_group(const gt_group *g, gt_window *win, const gt_opts *o)
+static gf_reader *open_group(const gt_group *g, gt_window *win, const gt_opts *o, int field)
 {
     gf_reader *r = gt_open_inputs(g->paths, g->n);
-    gf_reader_want(r, GF_FIELD_BIT(GF_POS)); /* positions only: never inflate velocities */
+    gf_reader_want(r, GF_FIELD_BIT(field)); /* one field only: never inflate the others */
     gt_window_init(win, o);
     return r;
 }
 
 static const char *group_name(const gt_group *g) { return strcmp(g->paths[0], "-") ? g->paths[0] : "(stdin)"; }
 
-static void need_positions(const gf_frame *f, const char *name)
+static void need_field(const gf_frame *f, int field, const char *name)
 {
-    if (!(f->fields & GF_FIELD_BIT(GF_POS))) gt_die("%s: the stream holds no positions", name);
+    if (!(f->fields & GF_FIELD_BIT(field)))
+        gt_die("%s: the stream holds no %s", name, field == GF_POS ? "positions" : "velocities");
     if (f->n == 0) gt_die("%s: the stream holds no grains", name);
 }
 
@@ -281,25 +284,12 @@ static void fft_plan_free(fft_plan *p)
     free(p->sq);
 }
 
-/* MSD(m), m = 1..M, of one grain's x[t], y[t] (t < T), into out[m-1]:
- * MSD(m) = S1(m) - 2 S2(m) / (T - m),
- * S1(m) = sum_{k=0}^{T-1-m} (r_k^2 + r_{k+m}^2) / (T - m) by a running sum,
- * S2(m) = sum_k r_k . r_{k+m} = inverse FFT of |X|^2 + |Y|^2. */
-static void msd_fft(fft_plan *p, const double *x, const double *y, long T, long M, double *out)
+/* With p->a, p->b holding T values each: p->a[m] = sum_k a_k a_{k+m} + b_k
+ * b_{k+m} for m < n - T (zero padding: nothing wraps round), the inverse FFT
+ * of |A|^2 + |B|^2. */
+static void autocorr_fft(fft_plan *p, long T)
 {
     size_t n = p->n;
-    double mx = 0, my = 0;
-    for (long t = 0; t < T; t++) mx += x[t], my += y[t];
-    mx /= (double)T;
-    my /= (double)T;
-    double q = 0;
-    for (long t = 0; t < T; t++) {
-        double u = x[t] - mx, v = y[t] - my;
-        p->a[t] = u;
-        p->b[t] = v;
-        p->sq[t] = u * u + v * v;
-        q += p->sq[t];
-    }
     memset(p->a + T, 0, (n - (size_t)T) * sizeof(double));
     memset(p->b + T, 0, (n - (size_t)T) * sizeof(double));
     if (gsl_fft_real_transform(p->a, 1, n, p->rw, p->work) || gsl_fft_real_transform(p->b, 1, n, p->rw, p->work))
@@ -315,10 +305,51 @@ static void msd_fft(fft_plan *p, const double *x, const double *y, long T, long 
     }
     if (n % 2 == 0) p->a[n - 1] = p->a[n - 1] * p->a[n - 1] + p->b[n - 1] * p->b[n - 1];
     if (gsl_fft_halfcomplex_inverse(p->a, 1, n, p->hw, p->work)) gt_die("GSL inverse FFT of length %zu failed", n);
+}
+
+/* MSD(m), m = 1..M, of one grain's x[t], y[t] (t < T), into out[m-1]:
+ * MSD(m) = S1(m) - 2 S2(m) / (T - m),
+ * S1(m) = sum_{k=0}^{T-1-m} (r_k^2 + r_{k+m}^2) / (T - m) by a running sum,
+ * S2(m) = sum_k r_k . r_{k+m} = inverse FFT of |X|^2 + |Y|^2. */
+static void msd_fft(fft_plan *p, const double *x, const double *y, long T, long M, double *out)
+{
+    double mx = 0, my = 0;
+    for (long t = 0; t < T; t++) mx += x[t], my += y[t];
+    mx /= (double)T;
+    my /= (double)T;
+    double q = 0;
+    for (long t = 0; t < T; t++) {
+        double u = x[t] - mx, v = y[t] - my;
+        p->a[t] = u;
+        p->b[t] = v;
+        p->sq[t] = u * u + v * v;
+        q += p->sq[t];
+    }
+    autocorr_fft(p, T);
     q *= 2;
     for (long m = 1; m <= M; m++) {
         q -= p->sq[m - 1] + p->sq[T - m];
         out[m - 1] = (q - 2 * p->a[m]) / (double)(T - m);
+    }
+}
+
+/* VACF(m) = sum_k v_k . v_{k+m} / (T - m), m = 0..M, of one grain's
+ * velocities vx[t], vy[t], into out[m].  Not centred: the mean velocity is
+ * part of the correlation. */
+static void vacf_fft(fft_plan *p, const double *vx, const double *vy, long T, long M, double *out)
+{
+    memcpy(p->a, vx, (size_t)T * sizeof(double));
+    memcpy(p->b, vy, (size_t)T * sizeof(double));
+    autocorr_fft(p, T);
+    for (long m = 0; m <= M; m++) out[m] = p->a[m] / (double)(T - m);
+}
+
+static void vacf_direct(const double *vx, const double *vy, long T, long M, double *out)
+{
+    for (long m = 0; m <= M; m++) {
+        double s = 0;
+        for (long t = 0; t + m < T; t++) s += vx[t] * vx[t + m] + vy[t] * vy[t + m];
+        out[m] = s / (double)(T - m);
     }
 }
 
@@ -339,18 +370,19 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
 {
     const char *name = group_name(g);
     gt_window win;
-    gf_reader *r = open_group(g, &win, o);
+    int field = c->vacf ? GF_VEL : GF_POS;
+    gf_reader *r = open_group(g, &win, o, field);
     res->scene = gf_scene_dup(gf_reader_scene(r));
     if (!res->scene) gt_die("out of memory");
     spacing sp;
     spacing_init(&sp, res->scene, name);
-    double *xy = NULL; /* frame-major: T x n x 2 */
+    double *xy = NULL; /* frame-major: T x n x 2 (positions, or velocities for --vacf) */
     size_t cap = 0;
     uint32_t n = 0;
     gf_frame f;
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
-        need_positions(&f, name);
+        need_field(&f, field, name);
         if (sp.T == 0) n = f.n;
         spacing_add(&sp, f.time);
         size_t T = (size_t)sp.T, per = (size_t)n * 2;
@@ -371,7 +403,7 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
             cap = nc;
         }
         double *dst = xy + (T - 1) * per;
-        const double *src = f.data[GF_POS];
+        const double *src = f.data[field];
         for (uint32_t i = 0; i < n; i++) dst[2 * i] = src[3 * i], dst[2 * i + 1] = src[3 * i + 1];
     }
     if (rc != GF_END) gt_die_reader(r, rc);
@@ -390,10 +422,12 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
         gt_warn("note: %s: the positions of %ld frames x %u grains x 2 doubles take %.2f GB (msd --stream needs "
                 "about %.1f MB)",
                 name, T, n, res->bytes / GB, 48.0 * 8 * n * log2((double)T) / (1024.0 * 1024.0));
-    result_alloc(res, M, c->per_grain);
-    for (long m = 1; m <= M; m++) {
-        res->lag[m - 1] = m;
-        res->samples[m - 1] = (double)n * (double)(T - m);
+    /* the VACF from lag 0 (its value there is T_g), the MSD from lag 1 */
+    long first = c->vacf ? 0 : 1, nlag = M - first + 1;
+    result_alloc(res, nlag, c->per_grain);
+    for (long m = first; m <= M; m++) {
+        res->lag[m - first] = m;
+        res->samples[m - first] = (double)n * (double)(T - m);
     }
     fft_plan p = {0};
     if (c->mode == MODE_FFT) fft_plan_init(&p, T, M);
@@ -402,7 +436,7 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
     enum { BLOCK = 8 };
     double *gx = xmalloc((size_t)BLOCK * (size_t)T * sizeof(double));
     double *gy = xmalloc((size_t)BLOCK * (size_t)T * sizeof(double));
-    double *out = xmalloc((size_t)M * sizeof(double));
+    double *out = xmalloc((size_t)nlag * sizeof(double));
     for (uint32_t i0 = 0; i0 < n; i0 += BLOCK) {
         uint32_t nb = n - i0 < BLOCK ? n - i0 : BLOCK;
         for (long t = 0; t < T; t++) {
@@ -413,8 +447,11 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
             }
         }
         for (uint32_t b = 0; b < nb; b++) {
-            if (c->mode == MODE_FFT) msd_fft(&p, gx + (size_t)b * T, gy + (size_t)b * T, T, M, out);
-            else msd_direct(gx + (size_t)b * T, gy + (size_t)b * T, T, M, out);
+            const double *bx = gx + (size_t)b * T, *by = gy + (size_t)b * T;
+            if (c->vacf && c->mode == MODE_FFT) vacf_fft(&p, bx, by, T, M, out);
+            else if (c->vacf) vacf_direct(bx, by, T, M, out);
+            else if (c->mode == MODE_FFT) msd_fft(&p, bx, by, T, M, out);
+            else msd_direct(bx, by, T, M, out);
             add_grain(res, i0 + b, out);
         }
     }
@@ -502,7 +539,7 @@ static void run_stream(const config *c, const gt_group *g, const gt_opts *o, res
 {
     const char *name = group_name(g);
     gt_window win;
-    gf_reader *r = open_group(g, &win, o);
+    gf_reader *r = open_group(g, &win, o, GF_POS);
     res->scene = gf_scene_dup(gf_reader_scene(r));
     if (!res->scene) gt_die("out of memory");
     spacing sp;
@@ -514,7 +551,7 @@ static void run_stream(const config *c, const gt_group *g, const gt_opts *o, res
     gf_frame f;
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
-        need_positions(&f, name);
+        need_field(&f, GF_POS, name);
         if (sp.T == 0) {
             s.n = f.n;
             cur = xmalloc((size_t)f.n * 2 * sizeof(double));
@@ -638,7 +675,11 @@ static const char *mode_name(int mode)
 
 static void summary(FILE *fp, const config *c, const result *res, int R, int ensemble, const table *tb)
 {
-    fprintf(fp, "# mode: %s\n", mode_name(c->mode));
+    if (c->vacf)
+        fprintf(fp, "# mode: %s\n", c->mode == MODE_FFT ? "fft (autocorrelation by GSL mixed-radix real FFT, zero padded)"
+                                                        : "direct (sum over every origin, O(T M))");
+    else
+        fprintf(fp, "# mode: %s\n", mode_name(c->mode));
     fprintf(fp, "# grains:");
     int same = 1;
     for (int k = 1; k < R; k++) same &= res[k].n == res[0].n && res[k].T == res[0].T;
@@ -655,16 +696,18 @@ static void summary(FILE *fp, const config *c, const result *res, int R, int ens
     fprintf(fp, "# lags: %ld\n", tb->nlag);
     fprintf(fp, "# realisations: %d\n", R);
     if (ensemble)
-        fprintf(fp, "# stderr: sd over the %d realisations of their grain-averaged MSD / sqrt(%d)\n", R, R);
+        fprintf(fp, "# stderr: sd over the %d realisations of their grain-averaged %s / sqrt(%d)\n", R,
+                c->vacf ? "VACF" : "MSD", R);
     else if (res[0].n > 1)
-        fprintf(fp, "# stderr: sd over the %u grains of each grain's origin-averaged MSD / sqrt(%u) (lags and grains "
+        fprintf(fp, "# stderr: sd over the %u grains of each grain's origin-averaged %s / sqrt(%u) (lags and grains "
                     "are correlated: a rough error)\n",
-                res[0].n, res[0].n);
+                res[0].n, c->vacf ? "VACF" : "MSD", res[0].n);
     else
         fprintf(fp, "# stderr: nan (one grain: no spread to estimate it from)\n");
     double bytes = 0;
     for (int k = 0; k < R; k++) bytes = fmax(bytes, res[k].bytes);
-    fprintf(fp, "# memory: %.0f bytes of %s\n", bytes, c->mode == MODE_STREAM ? "correlator state" : "positions");
+    fprintf(fp, "# memory: %.0f bytes of %s\n", bytes,
+            c->mode == MODE_STREAM ? "correlator state" : c->vacf ? "velocities" : "positions");
 }
 
 static void write_per_grain(const char *path, const config *c, const result *res, int R, const table *tb,
@@ -706,6 +749,8 @@ int main(int argc, char **argv)
     config c = {0};
     int direct = gt_flag(&o, "direct"), strm = gt_flag(&o, "stream"), ensemble = gt_flag(&o, "ensemble");
     if (direct && strm) gt_usage("--direct and --stream exclude each other");
+    c.vacf = gt_flag(&o, "vacf");
+    if (c.vacf && strm) gt_usage("--vacf works on the whole window: it excludes --stream");
     c.mode = direct ? MODE_DIRECT : strm ? MODE_STREAM : MODE_FFT;
     c.have_maxlag = gt_str(&o, "max-lag") != NULL;
     if (c.have_maxlag) c.maxlag = gt_num(&o, "max-lag", 1e-300, INFINITY);
@@ -729,10 +774,21 @@ int main(int argc, char **argv)
     if (pg) write_per_grain(pg, &c, res, ng, &tb, argc, argv, groups, ng);
     gt_output out;
     FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
-    gt_table_header(fp, argc, argv, groups, ng, res[0].scene, "lag[s] msd[cm^2] stderr[cm^2] samples");
+    gt_table_header(fp, argc, argv, groups, ng, res[0].scene,
+                    c.vacf ? "lag[s] vacf[cm^2/s^2] stderr[cm^2/s^2] samples D-green-kubo[cm^2/s]"
+                           : "lag[s] msd[cm^2] stderr[cm^2] samples");
     summary(fp, &c, res, ng, ensemble, &tb);
+    if (c.vacf)
+        fprintf(fp, "# vacf: <v(t0) . v(t0 + lag)> of the horizontal velocity; D-green-kubo: half its integral from "
+                    "0 to lag (trapezoids), which tends to D where the Einstein law holds\n");
+    double gk = 0;
     for (long m = 0; m < tb.nlag; m++) {
-        fprintf(fp, "%.17g %.17g %.17g %.17g\n", (double)tb.lag[m] * tb.dt, tb.msd[m], tb.err[m], tb.samples[m]);
+        fprintf(fp, "%.17g %.17g %.17g %.17g", (double)tb.lag[m] * tb.dt, tb.msd[m], tb.err[m], tb.samples[m]);
+        if (c.vacf) {
+            if (m > 0) gk += 0.25 * (tb.msd[m - 1] + tb.msd[m]) * tb.dt;
+            fprintf(fp, " %.17g", gk);
+        }
+        fputc('\n', fp);
         if (ferror(fp)) break;
     }
     gt_text_close(fp, &out);
