@@ -1,10 +1,10 @@
-/* gs_contact.h -- the contact law of MODEL.md, for one contact.
+/* gs_contact.h -- the contact law of doc/model.md, for one contact.
  *
  * Inline because it sits in the innermost loop of the simulator.  The caller
  * gives the geometry (overlap, unit normal pointing from the other body to
  * grain i) and the velocity of i's contact point relative to the other
  * body's; the law gives the force on i and the torque on i.  For two grains
- * the other grain gets -F and the same torque (MODEL.md "Contacts").
+ * the other grain gets -F and the same torque (doc/model.md "Contacts").
  */
 #ifndef GS_CONTACT_H
 #define GS_CONTACT_H

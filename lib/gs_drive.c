@@ -1,7 +1,7 @@
 /* gs_drive.c -- the floor's motion step by step, without a libm call a step.
  *
  * The floor is at A sin(phi) moving at A w cos(phi), phi = w dt step
- * (MODEL.md "Geometry").  With step = B a + b, b < B, the angle addition
+ * (doc/model.md "Geometry").  With step = B a + b, b < B, the angle addition
  * formulas give both from the sine and cosine of w dt B a, taken once a
  * block of B steps, and a table of those of w dt b: two products and a sum
  * each, within a few units in the last place of A of the direct sine.  Both

@@ -262,7 +262,7 @@ static void certify(gs_sim *s, double zf, double vzf)
     s->nact = na;
 }
 
-/* Correct (MODEL.md "Integration") the awake grains, check them finite
+/* Correct (doc/model.md "Integration") the awake grains, check them finite
  * (only a touched one can fail) and clear their forces for the next step
  * (only the awake can have any: a sleeper touches nothing), in one pass. */
 static void correct_awake(gs_sim *s)

@@ -1,4 +1,4 @@
-/* gs_model.h -- the model of MODEL.md as data: parameters, the contact
+/* gs_model.h -- the model of doc/model.md as data: parameters, the contact
  * constants derived from them, and the state of the grains.
  *
  * Everything the simulator computes with lives in two structs: gs_model
@@ -79,7 +79,7 @@ typedef struct {
 } gs_model;
 
 /* Fill the derived constants from the parameters: kappa = m_eff (pi^2 +
- * ln^2 e_n) / t_n^2, gamma = -2 m_eff ln(e_n) / t_n (MODEL.md "Contacts"). */
+ * ln^2 e_n) / t_n^2, gamma = -2 m_eff ln(e_n) / t_n (doc/model.md "Contacts"). */
 void gs_model_derive(gs_model *m);
 
 /* Largest stable time step of the step (gs_sim.h) for contact type k: the

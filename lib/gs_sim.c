@@ -1,4 +1,4 @@
-/* gs_sim.c -- the step of MODEL.md, read top to bottom as the algorithm:
+/* gs_sim.c -- the step of doc/model.md, read top to bottom as the algorithm:
  * move, predict, find contacts, sum forces, correct.
  *
  * Contact search skips what a scene does not need: scatterers are looked at
@@ -306,7 +306,7 @@ int gs_sim_prime(gs_sim *s)
     return GS_OK;
 }
 
-/* Move and predict (MODEL.md "Integration"): positions and predicted
+/* Move and predict (doc/model.md "Integration"): positions and predicted
  * velocities of every grain; predicted spins only where the spin
  * acceleration may be non-zero (the busy grains of the last step; elsewhere
  * w* = w already).  The restrict pointers live only inside these loops: the

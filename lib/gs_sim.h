@@ -1,7 +1,7 @@
 /* gs_sim.h -- one simulation: model, state, neighbour structures, counters,
  * and the step.
  *
- * The step is velocity Verlet with a velocity predictor (MODEL.md
+ * The step is velocity Verlet with a velocity predictor (doc/model.md
  * "Integration"), as the paper uses, because the force depends on velocity:
  *   x(t+dt) = x + v dt + a dt^2/2
  *   v*      = v + a dt,  w* = w + alpha dt

@@ -13,7 +13,7 @@
 void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf);
 /* The contact of the pair (i, e->j), if any. */
 void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e);
-/* Move grain i and predict its velocity and spin (MODEL.md "Integration"),
+/* Move grain i and predict its velocity and spin (doc/model.md "Integration"),
  * with the same arithmetic as the step over every grain. */
 static inline void gs_predict_one(gs_sim *s, uint32_t i)
 {
@@ -31,7 +31,7 @@ static inline void gs_predict_one(gs_sim *s, uint32_t i)
         for (int c = 0; c < 3; c++) ws[c] = w[c] + al[c] * dt;
     }
 }
-/* Correct grain i (MODEL.md "Integration"): v += (a + a_new) dt/2 and
+/* Correct grain i (doc/model.md "Integration"): v += (a + a_new) dt/2 and
  * a = a_new for x and y, for z too when with_z (a_new_z = F_z/m - g), and
  * for the spin when there is friction.  The plain step corrects z of every
  * grain in a loop of its own; the arithmetic is the same. */

@@ -5,7 +5,7 @@
 #
 #   sh mk/checkman.sh BIN_DIR TOOL...
 #
-# For each TOOL with a page man/man1/TOOL.1, every --name in `TOOL --help`
+# For each tool with a page man/man1/<tool>.1, every --name in `<tool> --help`
 # (and, for a tool whose --help lists "Commands:", in `TOOL CMD --help` of
 # each command) must appear in the page as \-\-name or --name.  Prints one
 # line per missing option and exits 1 if any is missing; else prints

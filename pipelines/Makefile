@@ -115,25 +115,31 @@ FIT_OPTS := --from $(FIT_FROM) --to $(FIT_TO)
 VDF_OPTS := --bin 0.1 --range 6
 TAIL_OPTS := --tails --bin 0.1 --range 6 --mid-from 0.5 --mid-to 1.5 --outer-from 1.5 --outer-to 3.5
 RDF_OPTS := --bin 0.02
-$(call write_if_changed,$(OUT)/stamps/msd.opts,$(MSD_OPTS) $(shell cksum < $(BIN)/msd 2>/dev/null))
+VACF_OPTS := --vacf --max-lag $(VACF_MAX_LAG)
+# The paper gives no ranges for its tail fits (figures 7 and 8): the slopes
+# are also fitted over these, mid-from:mid-to:outer-from:outer-to in c.
+TAIL_RANGES ?= 0.5:1.5:1.5:3.5 0.3:1.2:1.2:3 0.7:1.7:1.7:3.5 0.5:1.5:2:4 0.5:1.5:2.5:4.5
+$(call write_if_changed,$(OUT)/stamps/msd.opts,$(MSD_OPTS) $(LONG_MSD_MAX_LAG) $(shell cksum < $(BIN)/msd 2>/dev/null))
 $(call write_if_changed,$(OUT)/stamps/fitdiff.opts,$(FIT_OPTS) $(shell cksum < $(BIN)/fitdiff 2>/dev/null))
 $(call write_if_changed,$(OUT)/stamps/vdf.opts,$(VDF_OPTS) $(shell cksum < $(BIN)/vdf 2>/dev/null))
 $(call write_if_changed,$(OUT)/stamps/tails.opts,$(TAIL_OPTS) $(shell cksum < $(BIN)/vdf 2>/dev/null))
 $(call write_if_changed,$(OUT)/stamps/rdf.opts,$(RDF_OPTS) $(shell cksum < $(BIN)/rdf 2>/dev/null))
+$(call write_if_changed,$(OUT)/stamps/vacf.opts,$(VACF_OPTS) $(shell cksum < $(BIN)/msd 2>/dev/null))
 
 POINTS :=
-# point_template POINT: tables of one point (Gamma, e_n, N, ceiling) over its realisations
+# point_template POINT,REALISATIONS,MSD_MAX_LAG: tables of one point (Gamma,
+# e_n, N, ceiling, run length, box) over its realisations
 define point_template
 POINTS += $(1)
-$(1)_RUNS := $(REALISATIONS:%=$(OUT)/runs/$(1)-r%.gfr)
+$(1)_RUNS := $(2:%=$(OUT)/runs/$(1)-r%.gfr)
 $(OUT)/tables/msd-$(1).txt: $$($(1)_RUNS) $(OUT)/stamps/msd.opts
 	@mkdir -p $$(@D)
-	$(BIN)/msd --ensemble $(MSD_OPTS) -o $$@ $$($(1)_RUNS)
+	$(BIN)/msd --ensemble --max-lag $(3) -o $$@ $$($(1)_RUNS)
 # D from the realisations' MSDs fitted apart: its error is their spread
-$(1)_MSDS := $(REALISATIONS:%=$(OUT)/tables/msd-$(1)-r%.txt)
+$(1)_MSDS := $(2:%=$(OUT)/tables/msd-$(1)-r%.txt)
 $(OUT)/tables/msd-$(1)-r%.txt: $(OUT)/runs/$(1)-r%.gfr $(OUT)/stamps/msd.opts
 	@mkdir -p $$(@D)
-	$(BIN)/msd $(MSD_OPTS) -o $$@ $$<
+	$(BIN)/msd --max-lag $(3) -o $$@ $$<
 $(OUT)/tables/D-$(1).txt: $$($(1)_MSDS) $(OUT)/stamps/fitdiff.opts
 	$(BIN)/fitdiff $(FIT_OPTS) -o $$@ $$($(1)_MSDS) 2> $$@.log || { cat $$@.log >&2; exit 1; }
 $(OUT)/tables/vdf-$(1).txt: $$($(1)_RUNS) $(OUT)/stamps/vdf.opts
@@ -145,10 +151,47 @@ $(OUT)/tables/tails-$(1).txt: $$($(1)_RUNS) $(OUT)/stamps/tails.opts
 $(OUT)/tables/rdf-$(1).txt: $$($(1)_RUNS) $(OUT)/stamps/rdf.opts
 	@mkdir -p $$(@D)
 	$(BIN)/rdf --ensemble $(RDF_OPTS) -o $$@ $$($(1)_RUNS)
+$(OUT)/tables/vacf-$(1).txt: $$($(1)_RUNS) $(OUT)/stamps/vacf.opts
+	@mkdir -p $$(@D)
+	$(BIN)/msd --ensemble $(VACF_OPTS) -o $$@ $$($(1)_RUNS)
 endef
-$(foreach g,$(GAMMAS),$(foreach e,$(ENS),$(foreach n,$(NS),$(eval $(call point_template,G$(g)-e$(e)-n$(n))))))
-$(foreach e,$(MC0_ENS),$(eval $(call point_template,G$(word 1,$(GAMMAS))-e$(e)-n$(PHI_MID)-mc0)))
-TABLES := $(foreach p,$(POINTS),$(OUT)/tables/msd-$(p).txt $(OUT)/tables/D-$(p).txt $(OUT)/tables/vdf-$(p).txt $(OUT)/tables/rdf-$(p).txt)
+$(foreach g,$(GAMMAS),$(foreach e,$(ENS),$(foreach n,$(NS),$(eval $(call point_template,G$(g)-e$(e)-n$(n),$(REALISATIONS),$(MSD_MAX_LAG))))))
+$(foreach e,$(MC0_ENS),$(eval $(call point_template,G$(word 1,$(GAMMAS))-e$(e)-n$(PHI_MID)-mc0,$(REALISATIONS),$(MSD_MAX_LAG))))
+# the points of the paper's checks of the Einstein law, and the standard
+# points they are compared with
+set_point = G$(word $(call set_word,$(1),1),$(GAMMAS))-e$(call set_word,$(1),2)-n$(word $(call set_word,$(1),3),$(2))
+LONG_POINTS := $(foreach p,$(LONG_SETS),$(call set_point,$(p),$(NS))-t$(LONG_TIME))
+BIG_POINTS := $(foreach p,$(BIG_SETS),$(call set_point,$(p),$(BIG_NS))-L$(BIG_L))
+EINSTEIN_BASE := $(foreach p,$(LONG_SETS) $(BIG_SETS),$(call set_point,$(p),$(NS)))
+$(foreach p,$(LONG_POINTS),$(eval $(call point_template,$(p),$(LONG_REALISATIONS),$(LONG_MSD_MAX_LAG))))
+$(foreach p,$(BIG_POINTS),$(eval $(call point_template,$(p),$(BIG_REALISATIONS),$(MSD_MAX_LAG))))
+EINSTEIN_POINTS := $(sort $(EINSTEIN_BASE)) $(LONG_POINTS) $(BIG_POINTS)
+
+# D fitted over later lag windows too (EINSTEIN_FITS, from:to in s), where
+# the point's MSD reaches: a D that drifts with the window is no Einstein D
+EFITS :=
+# efit_template POINT,FROM,TO
+define efit_template
+EFITS += $(OUT)/tables/Dfit-$(2)-$(3)-$(1).txt
+$(OUT)/tables/Dfit-$(2)-$(3)-$(1).txt: $$($(1)_MSDS) $(OUT)/stamps/fitdiff.opts
+	$(BIN)/fitdiff --from $(2) --to $(3) -o $$@ $$($(1)_MSDS) 2> $$@.log || { cat $$@.log >&2; exit 1; }
+endef
+lag_of = $(if $(filter $(1),$(LONG_POINTS)),$(LONG_MSD_MAX_LAG),$(MSD_MAX_LAG))
+$(foreach p,$(EINSTEIN_POINTS),$(foreach f,$(EINSTEIN_FITS),\
+  $(if $(shell awk 'BEGIN { exit !($(call set_word,$(f),2) <= $(call lag_of,$(p))) }' && echo y),\
+    $(eval $(call efit_template,$(p),$(call set_word,$(f),1),$(call set_word,$(f),2))))))
+
+# tails fitted over each of TAIL_RANGES, for the points of figures 7 and 8
+# trange_template POINT,RANGE
+define trange_template
+$(OUT)/tables/tails-$(subst :,_,$(2))-$(1).txt: $$($(1)_RUNS) $(OUT)/stamps/tails.opts
+	@mkdir -p $$(@D)
+	$(BIN)/vdf --ensemble --tails --bin 0.1 --range 6 --mid-from $(call set_word,$(2),1) --mid-to $(call set_word,$(2),2) \
+	  --outer-from $(call set_word,$(2),3) --outer-to $(call set_word,$(2),4) -o $$@ $$($(1)_RUNS)
+endef
+
+TABLES := $(foreach p,$(POINTS),$(OUT)/tables/msd-$(p).txt $(OUT)/tables/D-$(p).txt $(OUT)/tables/vdf-$(p).txt \
+  $(OUT)/tables/tails-$(p).txt $(OUT)/tables/rdf-$(p).txt)
 
 # ---- figures: a PNG and the data table beside it ---------------------------
 GA1 := $(word 1,$(GAMMAS))
@@ -156,12 +199,46 @@ GA2 := $(word 2,$(GAMMAS))
 G1 := G$(GA1)
 G2 := G$(GA2)
 FIG := $(OUT)/figs
-GP := gnuplot -e "set terminal pngcairo size 900,640 font ',11'"
+GP := gnuplot -e "set terminal pngcairo enhanced size 900,640 font ',11'"
 # phi of a grain number: N pi sigma^2 / (4 L^2)
 phi_of = $(shell awk 'BEGIN { printf "%.2f", $(1) * 3.14159265358979 * $(SIGMA) * $(SIGMA) / (4 * $(L) * $(L)) }')
+# label_sh: a shell function turning a point's name into words for a legend
+# (G3.5-e0.36-n252-mc0 -> "Γ 3.5, e_n 0.36, φ 0.15, μ_c 0")
+label_sh = label() { echo "$$1" | awk -v L=$(L) -v BL=$(BIG_L) -v s=$(SIGMA) '{ n = split($$0, a, "-"); g = substr(a[1], 2); e = substr(a[2], 2); \
+  N = substr(a[3], 2); box = L; extra = ""; for (k = 4; k <= n; k++) { if (a[k] == "mc0") extra = extra ", μ_c 0"; \
+  else if (a[k] ~ /^t/) extra = extra ", " substr(a[k], 2) " s"; else if (a[k] ~ /^L/) { box = substr(a[k], 2); extra = extra ", L " box } } \
+  printf "Γ %s, e_n %s, φ %.2f%s\n", g, e, N * 3.14159265358979 * s * s / (4 * box * box), extra }'; }
+
+# each figure's plot script and its settings, for one law's figure and for
+# the comparison of both
+FIGGP_2 := fig2.gp
+FIGARGS_2 = phi='$(call phi_of,$(PHI_LOW))'; G='$(GA1)'
+FIGGP_3 := fig3.gp
+FIGARGS_3 = G1='$(GA1)'; G2='$(GA2)'
+FIGGP_4 := fig4.gp
+FIGARGS_4 = G1='$(GA1)'; G2='$(GA2)'
+FIGGP_5 := vdfs.gp
+FIGARGS_5 = nb=$(words $(FIG5)); title='fig. 5: VDFs scaled by v_c'
+FIGGP_6 := vdfs.gp
+FIGARGS_6 = nb=$(words $(FIG6)); title='fig. 6: VDFs with and without ceiling friction, Γ $(GA1), φ $(call phi_of,$(PHI_MID))'
+FIGGP_7 := tails.gp
+FIGARGS_7 = nb=$(words $(FIG7)); title='fig. 7: VDF tails, Γ $(GA1), e_n 0.36 (shifted by 0.5 per φ; slopes mid, outer)'
+FIGGP_8 := tails.gp
+FIGARGS_8 = nb=$(words $(FIG8)); title='fig. 8: VDF tails, Γ $(GA2), e_n 1 (shifted by 0.5 per φ; slopes mid, outer)'
+FIGGP_9 := rdf.gp
+FIGARGS_9 = nb=$(words $(FIG9)); title='fig. 9: g(r) at φ $(call phi_of,$(PHI_HIGH))'; ymin=0; ymax=0; xmax=4
+FIGGP_10 := rdf.gp
+FIGARGS_10 = nb=$(words $(FIG10)); title='fig. 10: g(r) at Γ $(GA1), every φ and e_n'; ymin=0; ymax=0; xmax=4
+FIGGP_11 := rdf.gp
+FIGARGS_11 = nb=$(words $(FIG11)); title='fig. 11: tails of g(r), Γ $(GA1)'; ymin=0.9; ymax=1.1; xmax=0
+FIGGP_E1 := einstein.gp
+FIGARGS_E1 = nb=$(words $(EINSTEIN_POINTS)); fit_from=$(FIT_FROM); fit_to=$(FIT_TO)
+FIGGP_E2 := vacf.gp
+FIGARGS_E2 = nb=$(words $(EINSTEIN_POINTS))
 
 FIGURES := $(foreach k,1 2 3 4 5 6 7 8 9 10 11,$(FIG)/fig$(k).png)
-all: $(FIGURES) $(REPORT)
+EFIGURES := $(if $(LONG_POINTS)$(BIG_POINTS),$(FIG)/figE1.png $(FIG)/figE2.png)
+all: $(FIGURES) $(EFIGURES) $(REPORT)
 
 # 1: a snapshot from above of phi = 0.35, Gamma 3.5, e_n 0.36 (last frame, realisation 1)
 SNAP := $(OUT)/runs/$(G1)-e0.36-n$(PHI_HIGH)-r1.gfr
@@ -173,7 +250,7 @@ $(FIG)/fig1.dat: $(SNAP)
 	  $(BIN)/gframe dump --fields pos --from $$t $< | awk -v L=$(L) '!/^#/ { x = $$3 - L * int($$3 / L); if (x < 0) x += L; \
 	    y = $$4 - L * int($$4 / L); if (y < 0) y += L; print x, y, $(SIGMA) / 2, 1 }'; } > $@.tmp && mv $@.tmp $@
 $(FIG)/fig1.png: $(FIG)/fig1.dat plot/fig1.gp
-	$(GP) -e "data='$<'; L=$(L)" plot/fig1.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; L=$(L); phi='$(call phi_of,$(PHI_HIGH))'" plot/fig1.gp > $@.tmp && mv $@.tmp $@
 
 # 2: one grain's trajectory, phi low, Gamma 3.5, e_n 1 and 0.36
 $(FIG)/fig2.dat: $(OUT)/runs/$(G1)-e1.0-n$(PHI_LOW)-r1.gfr $(OUT)/runs/$(G1)-e0.36-n$(PHI_LOW)-r1.gfr
@@ -182,7 +259,7 @@ $(FIG)/fig2.dat: $(OUT)/runs/$(G1)-e1.0-n$(PHI_LOW)-r1.gfr $(OUT)/runs/$(G1)-e0.
 	  $(BIN)/gframe dump --particle 0 --fields pos $(word 1,$^) | awk '!/^#/ { print $$3, $$4 }'; echo; echo; \
 	  $(BIN)/gframe dump --particle 0 --fields pos $(word 2,$^) | awk '!/^#/ { print $$3, $$4 }'; } > $@.tmp && mv $@.tmp $@
 $(FIG)/fig2.png: $(FIG)/fig2.dat plot/fig2.gp
-	$(GP) -e "data='$<'" plot/fig2.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_2)" plot/$(FIGGP_2) > $@.tmp && mv $@.tmp $@
 
 # 3 and 4: D and T_g against phi, one line per (Gamma, e_n)
 SWEEP := $(foreach g,$(GAMMAS),$(foreach e,$(ENS),$(foreach n,$(NS),G$(g)-e$(e)-n$(n))))
@@ -201,15 +278,15 @@ $(FIG)/fig4.dat: $(SWEEP:%=$(OUT)/tables/vdf-%.txt)
 	    awk '/^# Tg:/ { t = $$3 } /^# Tg-stderr:/ { s = $$3 } END { print t, s }' $$f; \
 	  done | awk '{ printf "%s %s %.4f %s %s %s\n", $$1, $$2, $$3 * 3.14159265358979 * $(SIGMA)^2 / (4 * $(L)^2), $$3, $$4, $$5 }'; } > $@.tmp && mv $@.tmp $@
 $(FIG)/fig3.png: $(FIG)/fig3.dat plot/fig3.gp
-	$(GP) -e "data='$<'; G1='$(GA1)'; G2='$(GA2)'" plot/fig3.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_3)" plot/$(FIGGP_3) > $@.tmp && mv $@.tmp $@
 $(FIG)/fig4.png: $(FIG)/fig4.dat plot/fig4.gp
-	$(GP) -e "data='$<'; G1='$(GA1)'; G2='$(GA2)'" plot/fig4.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_4)" plot/$(FIGGP_4) > $@.tmp && mv $@.tmp $@
 
 # 5: scaled VDFs; 6: with and without ceiling friction (x and y averaged)
 FIG5 := $(G2)-e0.36-n$(PHI_LOW) $(G1)-e1.0-n$(PHI_LOW) $(G1)-e1.0-n$(PHI_HIGH) $(G1)-e0.36-n$(PHI_LOW)
 FIG6 := $(G1)-e1.0-n$(PHI_MID) $(G1)-e0.66-n$(PHI_MID) $(G1)-e0.66-n$(PHI_MID)-mc0 $(G1)-e1.0-n$(PHI_MID)-mc0
-# blocks_of PREFIX,POINTS,COLUMNS: one gnuplot data block per point, labelled
-blocks_of = for p in $(2); do echo "\"$$p\""; awk '!/^\#/ { print $(3) }' $(OUT)/tables/$(1)-$$p.txt; echo; echo; done
+# blocks_of PREFIX,POINTS,COLUMNS: one gnuplot data block per point, titled in words
+blocks_of = $(label_sh); for p in $(2); do echo "\"$$(label $$p)\""; awk '!/^\#/ { print $(3) }' $(OUT)/tables/$(1)-$$p.txt; echo; echo; done
 $(FIG)/fig5.dat: $(FIG5:%=$(OUT)/tables/vdf-%.txt)
 	@mkdir -p $(@D)
 	{ echo "# fig 5: c = v/v_c, P(c) (x and y averaged), its stderr, unit Gaussian; one block per point"; \
@@ -219,16 +296,16 @@ $(FIG)/fig6.dat: $(FIG6:%=$(OUT)/tables/vdf-%.txt)
 	{ echo "# fig 6: c, P(c), stderr, Gaussian; blocks: e 1 mu_c 0.25, e 0.66 mu_c 0.25, e 0.66 mu_c 0, e 1 mu_c 0"; \
 	  $(call blocks_of,vdf,$(FIG6),$$1$(comma) $$4$(comma) $$7$(comma) $$8); } > $@.tmp && mv $@.tmp $@
 $(FIG)/fig5.png: $(FIG)/fig5.dat plot/vdfs.gp
-	$(GP) -e "data='$<'; nb=$(words $(FIG5)); title='fig. 5: VDFs scaled by v_c'" plot/vdfs.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_5)" plot/$(FIGGP_5) > $@.tmp && mv $@.tmp $@
 $(FIG)/fig6.png: $(FIG)/fig6.dat plot/vdfs.gp
-	$(GP) -e "data='$<'; nb=$(words $(FIG6)); title='fig. 6: VDFs with and without ceiling friction, Gamma $(GA1), phi 0.20'" plot/vdfs.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_6)" plot/$(FIGGP_6) > $@.tmp && mv $@.tmp $@
 
 # 7 and 8: tails, Gamma 3.5 e_n 0.36 and Gamma 7.2 e_n 1, every phi
 FIG7 := $(NS:%=$(G1)-e0.36-n%)
 FIG8 := $(NS:%=$(G2)-e1.0-n%)
-tails_data = { echo "\# $(1): ln c, -ln(-ln(P/P0)), stderr, Gaussian; one block per phi; fitted slopes in the block title"; \
+tails_data = { $(label_sh); echo "\# $(1): ln c, -ln(-ln(P/P0)), stderr, Gaussian; one block per phi; fitted slopes in the block title"; \
 	for p in $(2); do f=$(OUT)/tables/tails-$$p.txt; \
-	  echo "\"$$p mid $$(awk '/^\# slope-mid:/ { print $$3 }' $$f) outer $$(awk '/^\# slope-outer:/ { print $$3 }' $$f)\""; \
+	  echo "\"$$(label $$p): $$(awk '/^\# slope-mid:/ { m = $$3 } /^\# slope-outer:/ { o = $$3 } END { printf "%.2f, %.2f", m, o }' $$f)\""; \
 	  awk '!/^\#/ { print $$2, $$5, $$6, $$7 }' $$f; echo; echo; done; }
 $(FIG)/fig7.dat: $(FIG7:%=$(OUT)/tables/tails-%.txt)
 	@mkdir -p $(@D)
@@ -237,9 +314,11 @@ $(FIG)/fig8.dat: $(FIG8:%=$(OUT)/tables/tails-%.txt)
 	@mkdir -p $(@D)
 	$(call tails_data,fig 8,$(FIG8)) > $@.tmp && mv $@.tmp $@
 $(FIG)/fig7.png: $(FIG)/fig7.dat plot/tails.gp
-	$(GP) -e "data='$<'; nb=$(words $(FIG7)); title='fig. 7: VDF tails, Gamma $(GA1), e_n 0.36 (shifted by 0.5 per phi)'" plot/tails.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_7)" plot/$(FIGGP_7) > $@.tmp && mv $@.tmp $@
 $(FIG)/fig8.png: $(FIG)/fig8.dat plot/tails.gp
-	$(GP) -e "data='$<'; nb=$(words $(FIG8)); title='fig. 8: VDF tails, Gamma $(GA2), e_n 1 (shifted by 0.5 per phi)'" plot/tails.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_8)" plot/$(FIGGP_8) > $@.tmp && mv $@.tmp $@
+$(foreach p,$(FIG7) $(FIG8),$(foreach r,$(TAIL_RANGES),$(eval $(call trange_template,$(p),$(r)))))
+TRANGE_TABLES := $(foreach p,$(FIG7) $(FIG8),$(foreach r,$(TAIL_RANGES),$(OUT)/tables/tails-$(subst :,_,$(r))-$(p).txt))
 
 # 9: g(r) at phi high for each (Gamma, e_n); 10: Gamma 3.5, every phi and e_n;
 # 11: the close-up of the tails
@@ -257,20 +336,88 @@ $(FIG)/fig11.dat: $(FIG11:%=$(OUT)/tables/rdf-%.txt)
 	@mkdir -p $(@D)
 	{ echo "# fig 11: r (sigma), g(r), stderr; one block per point"; $(call blocks_of,rdf,$(FIG11),$$1$(comma) $$2$(comma) $$3); } > $@.tmp && mv $@.tmp $@
 $(FIG)/fig9.png: $(FIG)/fig9.dat plot/rdf.gp
-	$(GP) -e "data='$<'; nb=$(words $(FIG9)); title='fig. 9: g(r) at phi 0.35'; ymin=0; ymax=0; xmax=4" plot/rdf.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_9)" plot/$(FIGGP_9) > $@.tmp && mv $@.tmp $@
 $(FIG)/fig10.png: $(FIG)/fig10.dat plot/rdf.gp
-	$(GP) -e "data='$<'; nb=$(words $(FIG10)); title='fig. 10: g(r) at Gamma $(GA1), every phi and e_n'; ymin=0; ymax=0; xmax=4" plot/rdf.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_10)" plot/$(FIGGP_10) > $@.tmp && mv $@.tmp $@
 $(FIG)/fig11.png: $(FIG)/fig11.dat plot/rdf.gp
-	$(GP) -e "data='$<'; nb=$(words $(FIG11)); title='fig. 11: tails of g(r), Gamma $(GA1)'; ymin=0.9; ymax=1.1; xmax=0" plot/rdf.gp > $@.tmp && mv $@.tmp $@
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_11)" plot/$(FIGGP_11) > $@.tmp && mv $@.tmp $@
+
+# E1, E2: the checks of the Einstein law: MSD/(4t) and the local slope of
+# log MSD against log t; the VACF and the Green-Kubo D, for the long runs,
+# the larger box and the standard points they are compared with
+$(FIG)/figE1.dat: $(EINSTEIN_POINTS:%=$(OUT)/tables/msd-%.txt)
+	@mkdir -p $(@D)
+	{ $(label_sh); echo "# fig E1: t (s), MSD/(4t) (cm^2/s), its stderr, local slope d ln MSD / d ln t (over a factor 1.26 in t); one block per point"; \
+	  for p in $(EINSTEIN_POINTS); do echo "\"$$(label $$p)\""; \
+	    awk '!/^#/ && $$1 > 0 { n++; t[n] = $$1; m[n] = $$2; s[n] = $$3 } \
+	      END { j = 1; for (i = 1; i <= n; i++) { while (j < n && t[j] < t[i] / 1.122) j++; k = i; while (k < n && t[k] < t[i] * 1.122) k++; \
+	        full = t[j] <= t[i] / 1.12 && t[k] >= t[i] * 1.12; \
+	        sl = (full && m[k] > 0 && m[j] > 0) ? sprintf("%.4f", log(m[k] / m[j]) / log(t[k] / t[j])) : "NaN"; \
+	        if (i == 1 || t[i] >= 1.02 * last) { printf "%.6g %.6g %.3g %s\n", t[i], m[i] / (4 * t[i]), s[i] / (4 * t[i]), sl; last = t[i] } } }' \
+	      $(OUT)/tables/msd-$$p.txt; echo; echo; done; } > $@.tmp && mv $@.tmp $@
+$(FIG)/figE2.dat: $(EINSTEIN_POINTS:%=$(OUT)/tables/vacf-%.txt)
+	@mkdir -p $(@D)
+	{ $(label_sh); echo "# fig E2: t (s), VACF(t)/VACF(0), its stderr, Green-Kubo D(t) (cm^2/s); one block per point"; \
+	  for p in $(EINSTEIN_POINTS); do echo "\"$$(label $$p)\""; \
+	    awk '!/^#/ { if (!n++) c0 = $$2; printf "%.6g %.6g %.3g %.6g\n", $$1, $$2 / c0, $$3 / c0, $$5 }' $(OUT)/tables/vacf-$$p.txt; echo; echo; done; } > $@.tmp && mv $@.tmp $@
+$(FIG)/figE1.png: $(FIG)/figE1.dat plot/einstein.gp
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_E1)" plot/$(FIGGP_E1) > $@.tmp && mv $@.tmp $@
+$(FIG)/figE2.png: $(FIG)/figE2.dat plot/vacf.gp
+	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_E2)" plot/$(FIGGP_E2) > $@.tmp && mv $@.tmp $@
 
 # ---- the report --------------------------------------------------------------
+LAW_LABEL := \"plate friction: $(PLATE_FRICTION)\"
+REPORT_DEPS := $(FIG)/fig3.dat $(FIG)/fig4.dat $(FIG)/fig5.dat $(FIG)/fig6.dat $(FIG)/fig7.dat $(FIG)/fig8.dat \
+  $(FIG)/fig9.dat $(FIG)/fig10.dat $(FIG)/fig11.dat $(FIG)/fig2.dat $(TABLES) $(TRANGE_TABLES) \
+  $(if $(EFIGURES),$(FIG)/figE1.dat $(FIG)/figE2.dat $(EINSTEIN_POINTS:%=$(OUT)/tables/D-%.txt) $(EFITS))
+# what report.sh needs to know of the preset, one shell word each
+REPORT_ENV = PRESET='$(PRESET)' L='$(L)' REALISATIONS='$(REALISATIONS)' TRANSIENT='$(TRANSIENT)' TIME='$(TIME)' \
+  NS='$(NS)' GAMMAS='$(GAMMAS)' ENS='$(ENS)' SIGMA='$(SIGMA)' FIT_FROM='$(FIT_FROM)' FIT_TO='$(FIT_TO)' \
+  TAIL_RANGES='$(TAIL_RANGES)' LONG_POINTS='$(LONG_POINTS)' BIG_POINTS='$(BIG_POINTS)' EINSTEIN_FITS='$(EINSTEIN_FITS)' \
+  LONG_TIME='$(LONG_TIME)' BIG_L='$(BIG_L)' PHI_MID_N='$(PHI_MID)'
 report: $(REPORT)
-$(REPORT): $(FIG)/fig3.dat $(FIG)/fig4.dat $(FIG)/fig5.dat $(FIG)/fig6.dat $(FIG)/fig7.dat $(FIG)/fig8.dat \
-           $(FIG)/fig9.dat $(FIG)/fig10.dat $(FIG)/fig11.dat $(FIG)/fig2.dat report.sh
-	sh report.sh $(PRESET) $(OUT) "$(L)" "$(REALISATIONS)" "$(TRANSIENT)" "$(TIME)" "$(NS)" > $@.tmp && mv $@.tmp $@
+$(REPORT): $(REPORT_DEPS) report.sh
+	$(REPORT_ENV) sh report.sh "$(PLATE_FRICTION)=$(OUT)" > $@.tmp && mv $@.tmp $@
+
+# ---- both laws side by side -------------------------------------------------------
+# The findings of the paper under each plate-friction law, one table, and
+# the figures where the laws differ with both side by side.  Each law's
+# sweep is made (or found made) by a make of its own.
+OUT_CONTACT ?= $(abspath out/$(PRESET))
+OUT_CENTRE ?= $(abspath out/$(PRESET)-centre)
+COMPARE ?= $(abspath out/$(PRESET)-compare)
+COMPARE_FIGS := 2 3 4 5 6 7 8 9 10 11 $(if $(EFIGURES),E1 E2)
+GP2 := gnuplot -e "set terminal pngcairo enhanced size 1500,640 font ',11'"
+GP2TALL := gnuplot -e "set terminal pngcairo enhanced size 1200,1100 font ',11'"
+compare:
+	$(MAKE) PLATE_FRICTION=contact OUT=$(OUT_CONTACT) REPORT=$(OUT_CONTACT)/REPORT.md all
+	$(MAKE) PLATE_FRICTION=centre OUT=$(OUT_CENTRE) REPORT=$(OUT_CENTRE)/REPORT.md all
+	$(MAKE) compare-only
+compare-only: $(COMPARE)/REPORT.md $(COMPARE_FIGS:%=$(COMPARE)/fig%-laws.png)
+$(COMPARE)/REPORT.md: report.sh $(OUT_CONTACT)/REPORT.md $(OUT_CENTRE)/REPORT.md
+	@mkdir -p $(@D)
+	$(REPORT_ENV) sh report.sh "contact=$(OUT_CONTACT)" "centre=$(OUT_CENTRE)" > $@.tmp && mv $@.tmp $@
+# compare_template K: figure K of both laws side by side
+define compare_template
+$(COMPARE)/fig$(1)-laws.png: $(OUT_CONTACT)/figs/fig$(1).dat $(OUT_CENTRE)/figs/fig$(1).dat plot/$(FIGGP_$(1))
+	@mkdir -p $$(@D)
+	$(if $(filter 3 4,$(1)),$(GP2TALL),$(GP2)) -e "data='$(OUT_CONTACT)/figs/fig$(1).dat $(OUT_CENTRE)/figs/fig$(1).dat'; \
+	  labels='\"plate friction: contact\" \"plate friction: centre\"'; $(FIGARGS_$(1))" plot/$(FIGGP_$(1)) > $$@.tmp && mv $$@.tmp $$@
+endef
+$(foreach k,$(COMPARE_FIGS),$(eval $(call compare_template,$(k))))
+
+# ---- committing results: a deliberate step ---------------------------------------
+# make results copies what compare made (tables, figures with their data,
+# the reports) into the tracked folder results/, stamped with the commit and
+# the options that made it.  SIM_COMMIT names the commit the simulator was
+# built from, when the sweep ran from another checkout.
+RESULTS ?= results
+SIM_COMMIT ?= $(shell git rev-parse --short HEAD 2>/dev/null)
+results: compare
+	sh results.sh "$(RESULTS)" "$(PRESET)" "$(SIM_COMMIT)" "$(COMPARE)" "contact=$(OUT_CONTACT)" "centre=$(OUT_CENTRE)"
 
 comma := ,
-.PHONY: all runs jobs report clean
+.PHONY: all runs jobs report compare compare-only results clean
 
 runs: $(RUN_FILES)
 

@@ -1,12 +1,12 @@
 /* physics_collision.c -- single contacts of the simulator against values
  * computed independently of it.
  *
- * The contact law is the clamped linear spring-dashpot of MODEL.md,
+ * The contact law is the clamped linear spring-dashpot of doc/model.md,
  * F_n = max(0, kappa xi + gamma xi_dot).  Because of the clamp the
  * restitution really produced is not the nominal e_n; the reference here is
  * the ODE m_eff xi'' = -max(0, kappa xi + gamma xi') (+ m_eff g for a grain
  * on the floor under gravity) integrated with GSL's rk8pd at 1e-12, with
- * kappa and gamma computed here from MODEL.md's formulas (not taken from
+ * kappa and gamma computed here from doc/model.md's formulas (not taken from
  * gs_model_derive).  The analytic gs_clamped_restitution() is checked
  * against the same ODE.
  *
@@ -204,7 +204,7 @@ static sim_result head_on(double en, double dt_per_tn, double v, int nfree, doub
 
 /* ---- 1. head-on grain-grain collisions ---- */
 
-/* The contact constants as MODEL.md states them, computed here. */
+/* The contact constants as doc/model.md states them, computed here. */
 static void check_constants(void)
 {
     gs_model m;
@@ -221,7 +221,7 @@ static void check_constants(void)
     }
     /* a few roundings in each formula: 1e-14 is 45 ulps */
     ok(worst < 1e-14 && fabs(m.mass / mass - 1) < 1e-14 && fabs(m.inertia / (mass * SIGMA * SIGMA / 10) - 1) < 1e-14,
-       "gs_model_derive: m, I, m_eff, kappa, gamma are MODEL.md's formulas (worst relative difference %.1e)", worst);
+       "gs_model_derive: m, I, m_eff, kappa, gamma are doc/model.md's formulas (worst relative difference %.1e)", worst);
 }
 
 static void test_head_on(void)

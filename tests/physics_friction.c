@@ -106,7 +106,7 @@ static slide_result slide(int friction, double v0, int law)
     s.m.friction = friction;
     s.m.plate_friction = law;
     sim_alloc(&s, 1);
-    /* static overlap on the floor: kappa_floor xi = m g, MODEL.md's kappa */
+    /* static overlap on the floor: kappa_floor xi = m g, doc/model.md's kappa */
     double mass = RHO * GS_PI * SIGMA * SIGMA * SIGMA / 6, R = SIGMA / 2, dt = s.m.dt;
     double le = log(0.878), kap = mass * (GS_PI * GS_PI + le * le) / (TN * TN);
     double *x = s.s.b[0].pos, *v = s.s.b[0].vel, *w = s.s.w[0].omega;

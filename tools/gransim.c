@@ -1,5 +1,5 @@
 /* gransim -- the dynamics of a vertically shaken quasi-2D granular gas over a
- * floor of fixed scatterers (MODEL.md), written as a frame stream.
+ * floor of fixed scatterers (doc/model.md), written as a frame stream.
  *
  * main() reads as: resolve the parameters (command line, scene file, or the
  * checkpoint being resumed), set up the state (random, from --init, or from

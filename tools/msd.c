@@ -4,7 +4,7 @@
  *
  * averaged over every grain i and every time origin t0 of the window, at
  * every lag tau = m dt (dt the frame interval, m = 1 .. M) up to --max-lag
- * (default half the window).  MODEL.md, "Observables"; the paper fits
+ * (default half the window).  doc/model.md, "Observables"; the paper fits
  * MSD = 4 D t to it (fitdiff).
  *
  * Three ways to the same numbers:

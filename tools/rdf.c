@@ -3,7 +3,7 @@
  * The grains of the quasi-2D gas live in a periodic L x L box; g(r) here is
  * the 2D one, of the distances between the (x, y) positions with the minimum
  * image, r in units of the grain diameter sigma, out to at most L/2
- * (MODEL.md, "Observables"; the paper's figures 9 to 11).  It is normalised
+ * (doc/model.md, "Observables"; the paper's figures 9 to 11).  It is normalised
  * so that an uncorrelated (ideal) gas gives exactly 1 at every r:
  *
  *   g_k = C_k / (F N (N - 1) / L^2 * pi (r_{k+1}^2 - r_k^2))

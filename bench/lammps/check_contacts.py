@@ -1,14 +1,14 @@
 #!/usr/bin/python3
 """Check paper.in's contact conversion: run single collisions in LAMMPS
 (collide.in, same coefficient block as paper.in) and compare with
-contactref.py, an independent implementation of MODEL.md's contact law.
+contactref.py, an independent implementation of doc/model.md's contact law.
 
 For each case it prints LAMMPS's outcome against
-  ref-lammps : MODEL.md's law, integrated like fix nve/sphere (half-step
+  ref-lammps : doc/model.md's law, integrated like fix nve/sphere (half-step
                velocity in the forces) with LAMMPS's torque lever (R - xi/2
                for grain-grain and grain-scatterer, R for the plates);
                must agree to rounding -- this tests kn, eta_n, x_gamma_t, mu;
-  ref-model  : MODEL.md's law AND MODEL.md's integrator (full-step predictor),
+  ref-model  : doc/model.md's law AND doc/model.md's integrator (full-step predictor),
                lever R -- the difference is the engines' discretisation;
   continuous : for head-on impacts, the exact clamped-model restitution.
 Usage: check_contacts.py [workdir]   (needs /usr/bin/lmp)

@@ -1,11 +1,11 @@
 #!/usr/bin/python3
-"""Independent reference for single collisions under MODEL.md's contact law.
+"""Independent reference for single collisions under doc/model.md's contact law.
 
 Body 1 is a free sphere; body 2 is a free sphere ('ss'), a fixed scatterer
 ('sh', centre fixed) or a plate ('floor' at z=0, normal +z; 'ceil' at z=h,
-normal -z).  Integrators: 'model' = MODEL.md velocity Verlet with a
+normal -z).  Integrators: 'model' = doc/model.md velocity Verlet with a
 full-step velocity predictor; 'lammps' = fix nve/sphere (half kick, drift,
-force with the half-step velocity, half kick).  lever: 'R' (MODEL.md) or
+force with the half-step velocity, half kick).  lever: 'R' (doc/model.md) or
 'Rmd' (R - xi/2 for sphere-sphere and sphere-scatterer, R for the plates:
 what LAMMPS 29Sep2021 pair granular and fix wall/gran granular do).
 """

@@ -107,7 +107,7 @@ def main():
 
     out = sys.stdout if a.output == "-" else open(a.output, "w")
     W = out.write
-    W("# granular trajectory: vertically shaken quasi-2D granular gas (MODEL.md)\n")
+    W("# granular trajectory: vertically shaken quasi-2D granular gas (doc/model.md)\n")
     W("# produced by LAMMPS (29 Sep 2021, pair granular) via bench/lammps/paper.in;\n")
     W("# run in the plates' frame, z and vz converted here to the lab frame\n")
     for key, val in (("L", num(p["L"])), ("n", str(int(float(p["n"])))),

@@ -1,5 +1,5 @@
 # fig. 1: the gas from above, scatterers white, grains yellow (data: x y radius kind)
-set title "fig. 1: snapshot from above (Gamma 3.5, e_n 0.36, phi 0.35)"
+set title sprintf("fig. 1: snapshot from above (Γ 3.5, e_n 0.36, φ %s)", phi)
 set size ratio -1
 set xrange [0:L]
 set yrange [0:L]

@@ -13,9 +13,10 @@ REALISATIONS := 1 2 3 4 5 6 7 8 9 10
 TRANSIENT := 10
 TIME := 40
 EVERY := 0.01
-# analysis: MSD lags up to 10 s, D fitted over 2-8 s (well past the ballistic
-# regime, whose crossover is ~0.1 s, and short of where few origins remain)
-MSD_MAX_LAG := 10
+# analysis: MSD lags up to 20 s (half a run), D fitted over 2-8 s (well past
+# the ballistic regime, whose crossover is ~0.1 s, and short of where few
+# origins remain); the VACF to 20 s
+MSD_MAX_LAG := 20
 FIT_FROM := 2
 FIT_TO := 8
 # The paper's checks of the Einstein law (section "Diffusion": "sets of
@@ -34,3 +35,7 @@ BIG_N_SCATTERERS := 8200
 BIG_NS := 504 672 840 1008 1176
 BIG_SETS := 1:0.36:1
 BIG_REALISATIONS := 21 22 23 24 25 26 27 28 29 30
+# the long runs' MSD to half their length; D also fitted over later windows
+LONG_MSD_MAX_LAG := 40
+VACF_MAX_LAG := 20
+EINSTEIN_FITS := 2:8 8:20 20:40

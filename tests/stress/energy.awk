@@ -3,7 +3,7 @@
 # model.awk.  Set with -v: N (grains), L, GAP, EN (grains and scatterers),
 # ENP (plates), DT, SUBFILE (gframe dump --substrate text, optional) and MODE.
 # E = sum of m v^2/2 + I w^2/2 + m g z + kappa xi^2/2 over grains and
-# contacts (MODEL.md's kappa of each type).  For every frame it also sums
+# contacts (doc/model.md's kappa of each type).  For every frame it also sums
 # E_c, the normal energy m_eff v_n^2/2 + kappa xi^2/2 of the contacts in
 # progress, and for every contact not in progress at the previous frame
 # adds K E_c to S1 (and (K E_c)^2 to S2), K = (pi dt/t_n)^2/2 (energy.sh).

@@ -1,4 +1,4 @@
-# model.awk -- the model of MODEL.md and gransim(1) worked out independently
+# model.awk -- the model of doc/model.md and gransim(1) worked out independently
 # of the simulator, for the stress scripts (prepended to their awk programs).
 # Call model_init() first; it reads SIGMA RHO TN G F SIGMA_HS when set with
 # -v and otherwise takes the paper's values.  Units cm, g, s.
@@ -30,7 +30,7 @@ function dt_documented(en,   z) { z = zeta(en); return 2 / w0(en) * (sqrt(1 + 4 
 # The central-difference limit (the one gransim documented until the step
 # map below showed it too large): (2/w0)(sqrt(1+z^2) - z).
 function dt_central(en,   z) { z = zeta(en); return 2 / w0(en) * (sqrt(1 + z * z) - z) }
-# The same limit for the step of MODEL.md applied to the contact ODE
+# The same limit for the step of doc/model.md applied to the contact ODE
 # x'' = -w0^2 x - 2 z w0 x': with the predicted velocity v* = v + a dt in the
 # force, the step maps (x, v, a) linearly, and its characteristic polynomial
 # at lambda = -1 is 4 - 8 z w0 dt - (w0 dt)^2, which vanishes at
@@ -48,7 +48,7 @@ function step_radius(en, h,   ww, bb, x, v, a, k, x1, vs, a1, nrm, s, nstep) {
     }
     return exp(s / (nstep / 2))
 }
-# The clamped law (MODEL.md, Schwager and Poeschel 2007): with beta =
+# The clamped law (doc/model.md, Schwager and Poeschel 2007): with beta =
 # -ln(e_n)/t_n and omega = pi/t_n the overlap is (v0/omega) e^(-beta t)
 # sin(omega t) until the force kappa xi + gamma xi' first vanishes, at
 # omega t_c = pi - atan2(2 beta omega, omega^2 - beta^2); the restitution is

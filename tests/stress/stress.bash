@@ -3,7 +3,7 @@
 # shares (a stream that verifies, holds only finite numbers and keeps every
 # grain between the plates; largest overlaps against a bound worked out from
 # the speeds).  The physics used for expectations is in model.awk, written
-# from MODEL.md and gransim(1), never from the simulator's output.
+# from doc/model.md and gransim(1), never from the simulator's output.
 
 . "$(dirname "$0")/../tap.bash"
 tap_bin

@@ -4,7 +4,7 @@
 #
 # gransim(1): a time step past the stability limit (2/w0)(sqrt(1 + 4 z^2) -
 # 2 z) of any contact type present (w0 = sqrt(kappa/m_eff), z the damping
-# ratio) is refused.  The limit is computed here from MODEL.md's kappa and
+# ratio) is refused.  The limit is computed here from doc/model.md's kappa and
 # gamma (model.awk): for the defaults the smallest is that of e_n 0.36,
 # sphere-sphere, 0.337 t_n.  At the limit and just past it the run must be
 # refused with exit status 2 and one line naming the stability limit; just
@@ -13,7 +13,7 @@
 # substrate and not without one.
 #
 # That the limit is the integrator's: applied to the contact ODE x'' = -w0^2
-# x - 2 z w0 x', MODEL.md's step (velocity Verlet whose force takes the
+# x - 2 z w0 x', doc/model.md's step (velocity Verlet whose force takes the
 # predicted velocity v* = v + a dt) is a linear map of (x, v, a).  Its
 # spectral radius is measured here by power iteration, and its
 # characteristic polynomial at lambda = -1, 4 - 8 z w0 dt - (w0 dt)^2, gives
