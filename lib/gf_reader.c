@@ -301,7 +301,9 @@ static int begin_file(gf_reader *r, int first)
     } else {
         const char *key = NULL;
         char k[128];
-        int same = gf_scene_same(r->scene, s, &key);
+        /* an extended run's continuation records a longer time (gframe(5)) */
+        static const char *const run_length[] = {"time", NULL};
+        int same = gf_scene_same_except(r->scene, s, run_length, &key);
         snprintf(k, sizeof k, "%s", key ? key : "?");
         gf_scene_free(s);
         if (!same) return set_err(r, GF_ESEQUENCE, "scene parameter '%s' differs from the first file's", k);

@@ -204,9 +204,17 @@ fail:
     return NULL;
 }
 
-int gf_scene_same(const gf_scene *a, const gf_scene *b, const char **key)
+static int skipped(const char *const *skip, const char *k)
+{
+    for (; skip && *skip; skip++)
+        if (!strcmp(*skip, k)) return 1;
+    return 0;
+}
+
+int gf_scene_same_except(const gf_scene *a, const gf_scene *b, const char *const *skip, const char **key)
 {
     for (size_t i = 0; i < a->n; i++) {
+        if (skipped(skip, a->keys[i])) continue;
         long j = find(b, a->keys[i]);
         if (j < 0 || strcmp(a->values[i], b->values[j])) {
             if (key) *key = a->keys[i];
@@ -214,12 +222,14 @@ int gf_scene_same(const gf_scene *a, const gf_scene *b, const char **key)
         }
     }
     for (size_t j = 0; j < b->n; j++)
-        if (find(a, b->keys[j]) < 0) {
+        if (!skipped(skip, b->keys[j]) && find(a, b->keys[j]) < 0) {
             if (key) *key = b->keys[j];
             return 0;
         }
     return 1;
 }
+
+int gf_scene_same(const gf_scene *a, const gf_scene *b, const char **key) { return gf_scene_same_except(a, b, NULL, key); }
 
 char *gf_scene_to_text(const gf_scene *s, size_t *len)
 {

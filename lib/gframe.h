@@ -122,6 +122,10 @@ const char *gf_scene_history(const gf_scene *s, size_t i);
 /* 1 when both scenes hold the same parameters (history ignored), else 0.
  * When they differ and key is not NULL, *key names the first differing key. */
 int gf_scene_same(const gf_scene *a, const gf_scene *b, const char **key);
+/* The same, but keys listed in skip (a NULL-terminated list, or NULL) are
+ * not compared: the reader joins files whose scenes differ only in "time",
+ * the recorded length, which extending a run changes (gframe(5)). */
+int gf_scene_same_except(const gf_scene *a, const gf_scene *b, const char *const *skip, const char **key);
 /* The scene as text (parameters, then `history: ...` lines), as stored in the
  * scene record.  Caller frees.  NULL when out of memory. */
 char *gf_scene_to_text(const gf_scene *s, size_t *len);

@@ -171,6 +171,27 @@ done
 [ -z "$bad" ]
 ok $? "in a box only two sigma-cells wide (L = 1 cm) random grains do not overlap${bad:+ ($bad)}"
 
+# ---- checkpoint paths refused at start ------------------------------------------------
+mkdir -p ckdir
+refused 2 'ckdir.*is a directory' "--checkpoint naming a directory" "${BASE[@]}" --checkpoint ckdir
+refused 1 'no-such-dir.*No such file' "--checkpoint in a folder that does not exist" "${BASE[@]}" --checkpoint no-such-dir/x.ckpt
+
+# ---- batch use: progress lines, a reader that leaves ----------------------------------
+"$S" --L 4 --substrate sub.gfr --transient 0 --time 2 --progress-every 0.05 -o /dev/null 2>progress.err
+s=$?
+lines=$(grep -c '^gransim: t = [0-9.]* s ([0-9.]*%), .* simulated s per wall s, ETA' progress.err)
+[ $s -eq 0 ] && [ "$lines" -ge 2 ] && ! grep -q $'\r' progress.err
+ok $? "stderr not a terminal: a progress line of its own every --progress-every wall seconds ($lines lines, status $s)"
+"$S" --L 4 --substrate sub.gfr --transient 0 --time 2 --progress-every 0.05 -q -o /dev/null 2>quiet.err
+[ ! -s quiet.err ]
+ok $? "-q: no progress lines"
+start=$(date +%s.%N)
+timeout 60 "$S" --L 4 --substrate sub.gfr --transient 1000 --time 1000 | head -c 100 >/dev/null
+st=("${PIPESTATUS[@]}")
+took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+[ "${st[0]}" -eq 0 ] && awk -v t="$took" 'BEGIN { exit !(t < 10) }'
+ok $? "gransim | head -c 100 in a long transient stops as soon as head leaves (status ${st[0]}, $took s)"
+
 # ---- the plate-friction law is part of the scene -----------------------------------
 "$S" --L 4 --substrate sub.gfr --transient 0 --time 0.01 -q -o contact.gfr 2>/dev/null &&
     "$S" --L 4 --substrate sub.gfr --transient 0 --time 0.01 -q --plate-friction centre -o centre.gfr 2>/dev/null &&
@@ -190,7 +211,7 @@ s=$?
 missing=""
 for opt in L n phi sigma density gap freq amplitude gamma tn en en-scatterer en-plate restitution mu mu-sphere \
     mu-scatterer mu-floor mu-ceiling friction plate-friction gravity dt transient time every fields encoding quantum-pos quantum-vel \
-    quantum-omega key-interval level seed substrate init max-overlap output checkpoint checkpoint-every resume quiet \
+    quantum-omega key-interval level seed substrate init max-overlap output checkpoint checkpoint-every resume quiet progress-every \
     scene help version; do
     grep -Eq -- "^ +(-[a-z], )?--$opt( |$)" help.out || missing="$missing --$opt"
 done

@@ -16,7 +16,10 @@
 #   3. SIGINT and SIGTERM: exit 130 / 143, a complete stream with the frames
 #      so far, a checkpoint, and a resume that ends on the same frames.
 #   4. A resume into a second file (-o): the two files read as one
-#      trajectory are the uninterrupted run.
+#      trajectory are the uninterrupted run, also after SIGKILLs at random
+#      moments (the first file is finished at its checkpoint's bytes); a
+#      finished run extended with a longer --time, in place or into a second
+#      file, gives the frames of one longer run.
 #   5. An output changed after its checkpoint was taken is refused (exit 1,
 #      the file named) and left as it was.
 #   6. A changed physics option is refused on resume (exit 2); the original
@@ -390,6 +393,76 @@ ok $s "--resume CK -o ./b.gfr (the checkpoint's output, named another way) conti
 [ $s -ne 0 ] && diag inplace.err
 cd .. || exit 1
 
+# ---- 4b. resume into a new file after SIGKILL at random moments -------------------
+# The documented procedure: after a crash, gransim --resume CK --checkpoint
+# CK -o OTHER, and the same command again if that is killed too.  The first
+# file is finished at its checkpoint's bytes (it held frames past the
+# checkpoint), the continuation checkpoints at once, so the two files read in
+# order are the uninterrupted run whatever moments the kills came at.
+mkdir chain && cd chain || exit 1
+chain_ok=0 chain_trials=0 chain_kills=0
+for trial in 1 2 3 4 5 6; do
+    rm -f b0.gfr other.gfr ckb ckb.*
+    chain_trials=$((chain_trials + 1))
+    # the first kill after the first checkpoint exists, a random moment later
+    "${RUN[@]}" -o b0.gfr --checkpoint ckb &
+    pid=$!
+    wait_for $pid test -e ckb
+    sleep "$(frac "$W" 0 0.5)"
+    stop $pid KILL
+    [ $st -eq 137 ] && chain_kills=$((chain_kills + 1))
+    k=0
+    while [ $st -eq 137 ]; do
+        k=$((k + 1))
+        if [ $k -le $((trial % 3)) ]; then
+            killed_after "$(frac "$W" 0.01 0.6)" KILL "$S" --resume ckb --checkpoint ckb -o other.gfr -q
+            [ $st -eq 137 ] && chain_kills=$((chain_kills + 1))
+        else
+            "$S" --resume ckb --checkpoint ckb -o other.gfr -q 2>chain.err
+            st=$?
+        fi
+    done
+    if [ $st -eq 0 ] && "$G" cat --encoding f64 -o joined.gfr b0.gfr other.gfr 2>cat.err && same_frames ../a.gfr joined.gfr; then
+        chain_ok=$((chain_ok + 1))
+    else
+        echo "# trial $trial: status $st"
+        diag cat.err
+    fi
+done
+[ $chain_ok -eq $chain_trials ] && [ $chain_kills -ge 6 ]
+ok $? "resumed into a new file after each of $chain_kills SIGKILLs ($chain_trials trials): gframe cat first.gfr other.gfr gives the uninterrupted run's frames ($chain_ok good)"
+cd .. || exit 1
+
+# ---- 4c. extending a finished run ------------------------------------------------
+mkdir extend && cd extend || exit 1
+T_HALF=$(awk -v t="$T" 'BEGIN { print t / 2 }')
+"$S" "${SCENE[@]}" --time "$T_HALF" -o half.gfr --checkpoint ckh 2>/dev/null
+s=$?
+[ $s -eq 0 ] && "$G" verify -q ckh 2>/dev/null
+ok $? "a run given --checkpoint without --checkpoint-every leaves a final checkpoint (status $s)"
+cp half.gfr half.orig
+"$S" --resume ckh --checkpoint ckh >/dev/null 2>nothing.err
+s=$?
+[ $s -eq 0 ] && grep -q 'complete.*nothing to do' nothing.err && cmp -s half.gfr half.orig && ! grep -q 'per wall s' nothing.err
+ok $? "resuming a finished run without a longer --time says there is nothing to do, exit 0, output untouched (status $s: $(head -1 nothing.err))"
+"$S" --resume ckh --checkpoint ckh --time "$(awk -v t="$T" 'BEGIN { print t / 4 }')" -q >/dev/null 2>short.err
+s=$?
+[ $s -eq 2 ] && grep -q 'after the end asked for' short.err && cmp -s half.gfr half.orig
+ok $? "a --time ending before the checkpoint is refused with exit 2, output untouched (status $s)"
+cp ckh ckh.orig
+"$S" --resume ckh --checkpoint ckh --time "$T" -q 2>ext.err
+s=$?
+[ $s -eq 0 ] && "$G" verify -q half.gfr && same_frames ../a.gfr half.gfr
+ok $? "--resume --time $T continues a finished $T_HALF s run in place to the frames of one $T s run, bit for bit (status $s)"
+[ $s -ne 0 ] && diag ext.err
+cp half.orig part1.gfr
+"$S" --resume ckh.orig --time "$T" -o part2.gfr -q 2>ext2.err && "$G" cat --encoding f64 -o both.gfr part1.gfr part2.gfr 2>>ext2.err &&
+    same_frames ../a.gfr both.gfr
+s=$?
+ok $s "... or into a second file: gframe cat of the two gives the same frames (the scenes differ only in time)"
+[ $s -ne 0 ] && diag ext2.err
+cd .. || exit 1
+
 # ---- 5. an output changed after the checkpoint -----------------------------------
 interrupted damage SIGINT 2>/dev/null
 cd damage || exit 1
@@ -401,7 +474,7 @@ refused_resume() {
     cp b.gfr before.gfr
     "$S" --resume ckb --checkpoint ckb -q >/dev/null 2>refused.err
     local s=$?
-    [ $s -eq 1 ] && [ "$(wc -l <refused.err)" -eq 1 ] && grep -q '^gransim: b.gfr: ' refused.err && cmp -s b.gfr before.gfr
+    [ $s -eq 1 ] && [ "$(wc -l <refused.err)" -eq 1 ] && grep -q '^gransim: \([^ ]*/\)\?b.gfr: ' refused.err && cmp -s b.gfr before.gfr
     ok $? "$1: resume is refused with exit 1 naming the file, which is left as it was (status $s: $(head -1 refused.err))"
 }
 head -c $((size / 2)) orig.gfr >b.gfr
@@ -417,7 +490,7 @@ refused_resume "its header changed"
 rm -f b.gfr
 "$S" --resume ckb --checkpoint ckb -q >/dev/null 2>refused.err
 s=$?
-[ $s -eq 1 ] && grep -q '^gransim: b.gfr: ' refused.err && [ ! -e b.gfr ]
+[ $s -eq 1 ] && grep -q '^gransim: \([^ ]*/\)\?b.gfr: ' refused.err && [ ! -e b.gfr ]
 ok $? "output deleted: resume exits 1 naming it and creates nothing (status $s)"
 # cut after the checkpoint's bytes, as a crash leaves it: fine
 head -c $((size - 1)) orig.gfr >b.gfr

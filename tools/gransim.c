@@ -13,9 +13,12 @@
  * writer rebuilds its delta-coding state from the file, so the stream comes
  * out byte for byte as an uninterrupted run's.
  */
+/* realpath(3) is XSI */
+#define _XOPEN_SOURCE 700
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -73,6 +76,7 @@ static const gt_param params[] = {
     {"checkpoint-every", GT_NUM, "0", "s", "simulated time between checkpoints (0: only on SIGINT/SIGTERM)", 0},
     {"resume", GT_STR, NULL, "", "continue the run saved in this checkpoint", 0},
     {"quiet", GT_FLAG, NULL, "", "no start-up report, progress line or summary", 'q'},
+    {"progress-every", GT_NUM, "60", "s", "wall-clock seconds between progress lines when stderr is not a terminal (0: none)", 0},
     {"integrator", GT_STR, "jump", "", "jump: grains provably in free flight advanced in closed form (equal to plain up to rounding); skip: their contact search skipped, each step still taken (the same bits as plain); plain: every grain searched every step", 0},
     {NULL}};
 #define FIRST_IO_PARAM "output"
@@ -97,7 +101,10 @@ typedef struct {
     uint64_t seed;
     gt_rng rng;
     int quiet;
+    double progress_every;    /* wall s between log lines when stderr is no terminal */
     const char *output, *checkpoint;
+    char *output_abs;         /* the output's absolute path, for the checkpoint */
+    int new_file;             /* a resumed run continuing into a new file */
     gf_writer *w;
     int out_fd;
     gt_output out;            /* stdout case */
@@ -605,7 +612,7 @@ static int write_checkpoint(run *r)
     }
     unsigned char metab[M_COUNT * 8];
     put_le_u64s(metab, meta, M_COUNT);
-    const char *outname = r->out_fd == 1 ? "-" : r->output;
+    const char *outname = r->out_fd == 1 ? "-" : r->output_abs ? r->output_abs : r->output;
     /* the cadence, so that a resumed run goes on checkpointing as often */
     unsigned char everyb[8];
     put_le_doubles(everyb, &r->ckpt_every, 1);
@@ -737,6 +744,31 @@ static int same_file(const char *a, const char *b)
     return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+/* Resuming into a new file: the file the checkpoint vouches for is cut back
+ * to those bytes and closed with its index and end record, so that it and
+ * the new file, read in order (gframe cat FIRST NEW), give the frames of an
+ * uninterrupted run; the frames it held past the checkpoint are computed
+ * again into the new file.  When that file cannot be finished (gone,
+ * damaged within the bytes vouched for) the run still goes on, with a
+ * warning saying which of its frames to keep. */
+static void finish_previous(const run *r, const checkpoint *ck)
+{
+    const char *prev = ck->output;
+    double t = (double)ck->meta[M_STEP] * r->sim.m.dt;
+    int fd = open(prev, O_RDWR), rc = GF_ESYS;
+    gf_writer *w = NULL;
+    if (fd >= 0) {
+        rc = gf_writer_resume(&w, fd, prev, &r->wo, ck->meta[M_BYTES], (uint32_t)ck->meta[M_CRC]);
+        if (!rc) rc = gf_writer_close(w);
+        if (!rc && fsync(fd) && errno != EINVAL) rc = GF_ESYS;
+    }
+    if (rc)
+        gt_warn("%s: cannot finish it at the checkpoint's %llu bytes (%s): keep only its frames before t = %.9g s "
+                "(gframe cut --to) before reading it with the new file",
+                prev, (unsigned long long)ck->meta[M_BYTES], why(rc), t);
+    if (fd >= 0) close(fd);
+}
+
 static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
 {
     gf_scene *s = gf_scene_dup(r->scene);
@@ -758,12 +790,16 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
             gt_die("%s: does not hold the %llu bytes the checkpoint vouches for (%s): resume into a new file with -o",
                    path, (unsigned long long)ck->meta[M_BYTES], gf_strerror(rc));
     } else {
+        /* a continuation in a new file: its frames go on from the checkpoint,
+         * and the file the checkpoint vouches for is finished at those bytes */
+        if (ck && strcmp(ck->output, "-")) finish_previous(r, ck);
+        r->new_file = ck != NULL;
         r->out_fd = open(path, O_RDWR | O_CREAT | O_TRUNC, 0666);
         if (r->out_fd < 0) gt_die("%s: %s", path, strerror(errno));
         rc = gf_writer_open(&r->w, r->out_fd, path, s, &r->wo);
         if (!rc && r->sim.s.nsub) rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub);
-        /* a continuation in a new file: its frames go on from the checkpoint */
     }
+    if (r->out_fd != 1) r->output_abs = realpath(path, NULL);
     if (rc) gt_die("%s: %s", path, why(rc));
     if (!strcmp(path, "-") && r->sim.s.nsub && (rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub)))
         gt_die("(stdout): %s", gf_strerror(rc));
@@ -819,14 +855,27 @@ static void report_start(const run *r)
     }
 }
 
-static void progress(const run *r, double now)
+/* The progress line: rewritten in place on a terminal (tty), one line
+ * each time otherwise, like a log. */
+static void progress(const run *r, double now, int tty)
 {
     const gs_model *m = &r->sim.m;
     double t = (double)r->sim.s.step * m->dt, tend = (double)r->step_end * m->dt;
     double rate = (double)(r->sim.s.step - r->step0) * m->dt / fmax(now - r->wall0, 1e-9);
     double eta = rate > 0 ? (tend - t) / rate : 0;
-    fprintf(stderr, "\rgransim: t = %.3f s (%.1f%%), %.3g simulated s per wall s, ETA %d:%02d:%02d ", t,
-            tend > 0 ? 100 * t / tend : 100, rate, (int)(eta / 3600), (int)fmod(eta / 60, 60), (int)fmod(eta, 60));
+    fprintf(stderr, "%sgransim: t = %.3f s (%.1f%%), %.3g simulated s per wall s, ETA %d:%02d:%02d%s", tty ? "\r" : "", t,
+            tend > 0 ? 100 * t / tend : 100, rate, (int)(eta / 3600), (int)fmod(eta / 60, 60), (int)fmod(eta, 60),
+            tty ? " " : "\n");
+}
+
+/* Has the reader of standard output gone away?  A pipe whose read end is
+ * closed polls POLLERR: noticed within a check, not at the next frame (the
+ * transient writes none for seconds). */
+static int reader_gone(const run *r)
+{
+    if (r->out_fd != 1) return 0;
+    struct pollfd p = {1, 0, 0};
+    return poll(&p, 1, 0) == 1 && (p.revents & (POLLERR | POLLHUP));
 }
 
 static void report_end(const run *r, double elapsed)
@@ -871,6 +920,27 @@ static void fail_report(run *r)
 }
 
 /* ---- main -------------------------------------------------------------- */
+
+/* A checkpoint must be a file we can create: refused at start, not when the
+ * first checkpoint is due (or at SIGINT, when nothing else can be saved). */
+static void check_checkpoint_path(const char *path)
+{
+    struct stat st;
+    if (!stat(path, &st) && S_ISDIR(st.st_mode))
+        gt_usage("--checkpoint %s is a directory: name a file (e.g. %s/run.ckpt)", path, path);
+    size_t len = strlen(path);
+    char *dir = malloc(len + 2);
+    if (!dir) gt_die("out of memory");
+    memcpy(dir, path, len + 1);
+    char *slash = strrchr(dir, '/');
+    if (!slash) strcpy(dir, ".");
+    else if (slash == dir) dir[1] = 0;
+    else *slash = 0;
+    if (stat(dir, &st) || !S_ISDIR(st.st_mode)) gt_die("cannot write checkpoint %s: %s: %s", path, dir,
+                                                          stat(dir, &st) ? strerror(errno) : "not a directory");
+    if (access(dir, W_OK | X_OK)) gt_die("cannot write checkpoint %s: %s: %s", path, dir, strerror(errno));
+    free(dir);
+}
 
 /* The options the user gave (command line or --scene) stand: resolve() and
  * the comparison of the resolved scene with the checkpoint's then refuse any
@@ -952,6 +1022,8 @@ int main(int argc, char **argv)
         const char *keep[] = {"substrate", "substrate-seed", "init"};
         for (int k = 0; k < 3; k++)
             if (gf_scene_get(ck.scene, keep[k])) put_str(&r, keep[k], gf_scene_get(ck.scene, keep[k]));
+        /* the recorded time is not physics: a finished run can be extended */
+        if (gf_scene_set(ck.scene, "time", gf_scene_get(r.scene, "time"))) gt_die("out of memory");
         const char *diff = NULL;
         if (!gf_scene_same(r.scene, ck.scene, &diff)) {
             const char *was = diff ? gf_scene_get(ck.scene, diff) : NULL, *now = diff ? gf_scene_get(r.scene, diff) : NULL;
@@ -960,7 +1032,9 @@ int main(int argc, char **argv)
         }
     }
     r.quiet = gt_flag(&o, "quiet");
+    r.progress_every = gt_num(&o, "progress-every", 0, 1e9);
     r.checkpoint = gt_str(&o, "checkpoint");
+    if (r.checkpoint) check_checkpoint_path(r.checkpoint);
     r.output = gt_str(&o, "output");
     if (ckp && !gt_given(&o, "output")) r.output = ck.output;
     gs_state *s = &r.sim.s;
@@ -1005,12 +1079,39 @@ int main(int argc, char **argv)
     signal(SIGPIPE, SIG_IGN);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
+    if (ckp && s->step >= r.step_end) {
+        /* a finished run (its final checkpoint), or one asked to end before
+         * where the checkpoint is */
+        double tck = (double)s->step * r.sim.m.dt, tend = (double)r.step_end * r.sim.m.dt;
+        if (s->step > r.step_end)
+            gt_usage("%s: the checkpoint is at t = %.9g s, after the end asked for (t = %.9g s): give a longer --time",
+                     gt_str(&o, "resume"), tck, tend);
+        if (r.frame_k >= r.nframes) {
+            if (!r.quiet)
+                gt_warn("%s: the run is complete (t = %.9g s): nothing to do; give a longer --time to extend it",
+                        gt_str(&o, "resume"), tck);
+            return GT_EXIT_OK;
+        }
+    }
     open_output(&r, argc, argv, ckp);
+    /* a continuation in a new file checkpoints at once, so that after a
+     * further kill the checkpoint names the file that holds the run */
+    if (r.new_file && write_checkpoint(&r) == GF_EPIPE) return GT_EXIT_OK;
+    /* the header goes down a pipe at once: a reader that wants only it (or
+     * only its first bytes) has it before the transient, and leaves */
+    if (r.out_fd == 1) {
+        int fl = gf_writer_flush(r.w);
+        if (fl == GF_EPIPE) return GT_EXIT_OK;
+        if (fl) gt_die("(stdout): %s", why(fl));
+    }
     if (!r.quiet) report_start(&r);
     int tty = isatty(2) && !r.quiet;
+    /* progress lines: in place on a terminal twice a second, else one a line
+     * every --progress-every wall seconds */
+    double progress_gap = tty ? 0.5 : (!r.quiet && r.progress_every > 0 ? r.progress_every : INFINITY);
     r.wall0 = wall();
     r.step0 = s->step;
-    double last_progress = r.wall0;
+    double last_progress = r.wall0, last_poll = r.wall0;
     uint64_t next_frame = r.frame_k < r.nframes ? frame_step(&r, r.frame_k) : UINT64_MAX;
     while (next_frame == s->step && r.frame_k < r.nframes) {
         write_frame(&r);
@@ -1033,14 +1134,25 @@ int main(int argc, char **argv)
                     rc ? gf_strerror(rc) : "output closed cleanly");
             return 128 + (int)stop_signal;
         }
-        if (tty && (s->step & 4095) == 0) {
+        if ((s->step & 4095) == 0) {
             double now = wall();
-            if (now - last_progress > 0.5) {
-                progress(&r, now);
+            if (now - last_progress >= progress_gap) {
+                progress(&r, now, tty);
                 last_progress = now;
+            }
+            if (now - last_poll > 0.25) {
+                last_poll = now;
+                if (reader_gone(&r)) {
+                    /* as at EPIPE in write_frame: keep what we can, end quietly */
+                    write_checkpoint(&r);
+                    return GT_EXIT_OK;
+                }
             }
         }
     }
+    /* the final checkpoint: a finished run can be extended (--resume with a
+     * longer --time) */
+    if (write_checkpoint(&r) == GF_EPIPE) return GT_EXIT_OK;
     int rc = gf_writer_close(r.w);
     if (rc == GF_EPIPE) return GT_EXIT_OK;
     if (rc) gt_die("%s: %s", r.output, why(rc));
