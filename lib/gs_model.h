@@ -1,5 +1,6 @@
 /* gs_model.h -- the model of doc/model.md as data: parameters, the contact
- * constants derived from them, and the state of the grains.
+ * constants derived from them (by the law, gs_law.h), and the state of the
+ * grains.
  *
  * Everything the simulator computes with lives in two structs: gs_model
  * (constant during a run) and gs_state (what a step changes).  State arrays
@@ -42,7 +43,7 @@
 enum { GS_SPHERE = 0, GS_SCATTERER = 1, GS_FLOOR = 2, GS_CEILING = 3, GS_NTYPES = 4 };
 
 /* The regularised friction's gain: the fraction of the sliding velocity the
- * capped force may remove in one step (gs_contact.h says why 0.1). */
+ * capped force may remove in one step (gs_law.h says why 0.1). */
 #define GS_FRICTION_C 0.1
 
 /* How Coulomb friction treats v_t -> 0 (see gransim(1)). */
@@ -78,32 +79,14 @@ typedef struct {
     int any_friction;                  /* some mu > 0: rotation matters */
 } gs_model;
 
-/* Fill the derived constants from the parameters: kappa = m_eff (pi^2 +
- * ln^2 e_n) / t_n^2, gamma = -2 m_eff ln(e_n) / t_n (doc/model.md "Contacts"). */
+
+
+
+
+/* Fill the derived constants from the parameters: the masses, the drive's
+ * angular frequency, and each contact type's constants from the law
+ * (gs_law.h). */
 void gs_model_derive(gs_model *m);
-
-/* Largest stable time step of the step (gs_sim.h) for contact type k: the
- * linear map of (x, v, a) that velocity Verlet with the velocity predictor v*
- * = v + a dt makes of a damped oscillator has spectral radius 1 at
- * (2/w0)(sqrt(1+4z^2) - 2z), w0 = sqrt(kappa/m_eff), z = gamma / (2
- * sqrt(kappa m_eff)).  (The central-difference limit (2/w0)(sqrt(1+z^2) - z)
- * is larger: the predictor damps with a velocity half a step late.) */
-double gs_dt_limit(const gs_model *m, int k);
-
-/* Plate (floor) height at time t: A sin(w t).  The step takes it and the
- * floor's speed from gs_drive (gs_step.h), a function of the step. */
-double gs_floor_z(const gs_model *m, double t);
-
-/* The clamped linear spring-dashpot, solved exactly (Schwager and Poeschel,
- * Granular Matter 9, 465, 2007): for a contact of collision time tn and
- * nominal restitution en, the restitution really produced and the duration
- * of the contact (until the force, clamped to be repulsive, first vanishes).
- * Independent of the effective mass. */
-void gs_clamped_restitution(double tn, double en, double *e_real, double *duration);
-/* The nominal en for which the clamped model gives e_real; -1 if e_real is
- * not reachable (it must lie in (e_min, 1], e_min about 0.135... see
- * gransim(1)). */
-double gs_nominal_for_real(double tn, double e_real);
 
 /* One grain's state in two records: a step reads each whole for each grain
  * it moves (two lines or three, where five arrays took up to ten).  The

@@ -37,7 +37,7 @@ typedef struct {
     double overlap;     /* cm */
 } gs_failure;
 
-enum { GS_OK = 0, GS_EOVERLAP = 1, GS_ENAN = 2, GS_ENOMEM = 3 };
+enum { GS_OK = 0, GS_EOVERLAP = 1, GS_ENAN = 2, GS_ENOMEM = 3, GS_ECHECKPOINT = 4 };
 
 /* Neighbour lists with a skin (Verlet lists), in the horizontal plane: the
  * plates confine the grains to a layer, so only x and y decide who can meet.
@@ -93,9 +93,16 @@ typedef struct {
     double force[3], torque[3];
 } gs_work;
 
+/* The integrators (gransim(1), --integrator): plain steps and searches
+ * every grain; skip leaves out the searches of grains certified free (the
+ * same bits); jump advances those in closed form (gs_jump.c; equal up to
+ * rounding). */
+typedef enum { GS_PLAIN = 0, GS_SKIP = 1, GS_JUMP = 2 } gs_integrator;
+
 typedef struct {
     gs_model m;
     gs_state s;
+    gs_integrator integrator;
     gs_counters c;
     gs_failure fail;
     double max_overlap_frac; /* stop when xi > this * sigma */
@@ -127,7 +134,6 @@ typedef struct {
      * nothing before step next_search[i], so its contact search is skipped
      * until then (0: search every step); its motion is still integrated every
      * step, so results are bit-identical to searching everything */
-    int skip;
     uint64_t *next_search;
     /* free flight in closed form (gs_jump.c): a grain certified free is put
      * to sleep.  Its pos and vel then hold its state at step g[i].anchor
@@ -136,7 +142,6 @@ typedef struct {
      * exactly (gs_flight) and it is stepped again; g[i].wake = 0 means awake.
      * The awake grains are act[0..nact).  Sleepers wait in a heap by wake
      * step. */
-    int jump;
     uint32_t *act, nact;          /* in no particular order */
     uint64_t *cpair_key;          /* this step's touching pairs: i << 32 | place in i's list */
     size_t cpair_cap;
@@ -171,31 +176,39 @@ void gs_sim_free(gs_sim *s);
  * the first step, and after changing the state by hand).  0, or -1 when out
  * of memory. */
 int gs_sim_prime(gs_sim *s);
-/* Rebuild the neighbour lists only (after restoring a checkpointed state,
- * whose accelerations are already known).  0, or -1 when out of memory. */
-int gs_sim_build_lists(gs_sim *s);
 /* One step.  GS_OK, or a failure described in s->fail. */
 int gs_sim_step(gs_sim *s);
-/* After a step: refresh the free-flight certificates (gs_freeflight.c). */
-void gs_freeflight_update(gs_sim *s);
-
-/* The step of the jump integrator (gs_jump.c; gs_sim_step calls it when
- * s->jump is set). */
-int gs_jump_step(gs_sim *s);
-/* Rebuild the jump integrator's queue and awake list from each grain's wake
- * step (after a checkpoint was restored). */
-void gs_jump_restore(gs_sim *s);
 /* Positions, velocities and (omega not NULL) spins of every grain at the
  * current step, sleepers included, as arrays of 3 n.  They stay valid until
  * the next step or call. */
 void gs_sim_view(gs_sim *s, const double **pos, const double **vel, const double **omega);
-/* Rebuild the neighbour lists from the positions saved at their last build
- * (each grain's g[i].ref), as they were then: a resumed jump run must go on with the same
- * lists, since its rounding depends on when they are rebuilt.  0, or -1. */
-int gs_sim_restore_lists(gs_sim *s);
+/* ---- checkpoints (gs_checkpoint.c) -------------------------------------------
+ * A tool keeps the simulator in three items of its checkpoint, whatever it
+ * keeps of its own besides: the state (gs_state_bytes(n) bytes: pos, vel,
+ * omega, acc, alpha, each 3 n little-endian doubles), the counters
+ * (GS_COUNTER_WORDS u64: steps, grain-steps, in contact, contacts and
+ * largest overlaps by type) and, for the jump integrator, its free flights
+ * (gs_flight_bytes).  To resume: set n, allocate the state, unpack it, set
+ * the step, gs_sim_init, unpack the counters, then gs_sim_resume with the
+ * flight item.  The layouts do not change between versions. */
+size_t gs_state_bytes(uint32_t n);
+void gs_state_pack(const gs_state *s, unsigned char *p);
+void gs_state_unpack(gs_state *s, const unsigned char *p);
+#define GS_COUNTER_WORDS (3 + 2 * GS_NTYPES)
+void gs_counters_pack(const gs_counters *c, uint64_t v[GS_COUNTER_WORDS]);
+void gs_counters_unpack(gs_counters *c, const uint64_t v[GS_COUNTER_WORDS]);
+size_t gs_flight_bytes(const gs_sim *s);
+void gs_flight_pack(const gs_sim *s, unsigned char *p);
+/* After gs_sim_init of an unpacked state: the lists as they were and, for
+ * the jump integrator, its free flights from the flight item (its bytes and
+ * length).  GS_OK; GS_ENOMEM; GS_ECHECKPOINT when the item does not fit
+ * this run (length, or a wake step not after the checkpoint's step). */
+int gs_sim_resume(gs_sim *s, const unsigned char *flight, size_t len);
+/* Little-endian u64 and double arrays, as the items hold them. */
+void gs_le_put_u64(unsigned char *p, const uint64_t *v, size_t n);
+void gs_le_get_u64(uint64_t *v, const unsigned char *p, size_t n);
+void gs_le_put_double(unsigned char *p, const double *v, size_t n);
+void gs_le_get_double(double *v, const unsigned char *p, size_t n);
 
-/* Total mechanical energy (kinetic, rotational, gravitational, and the elastic
- * energy in current overlaps), for tests and diagnostics. */
-double gs_sim_energy(gs_sim *s);
 
 #endif

@@ -1,6 +1,7 @@
-/* gs_step.h -- the parts of the step that the integrators share (gs_sim.c
- * defines them; gs_jump.c and gs_freeflight.c use them).  Internal to the
- * simulator: not installed. */
+/* gs_step.h -- what the simulator's files share inside the library: the
+ * integrators' steps, the force kernel (gs_force.c), the per-grain Verlet
+ * update, the floor's motion, the lists and the certificates.  Internal to
+ * the simulator: tools use gs_sim.h only. */
 #ifndef GS_STEP_H
 #define GS_STEP_H
 
@@ -8,57 +9,88 @@
 
 #include "gs_sim.h"
 
+/* The integrators' steps: plain and skip (gs_plain.c), jump (gs_jump.c);
+ * gs_sim_step chooses by s->integrator.  gs_plain_forces is the force pass
+ * over the grains due a search, which gs_sim_prime also uses. */
+int gs_plain_step(gs_sim *s);
+void gs_plain_forces(gs_sim *s);
+int gs_jump_step(gs_sim *s);
+/* Rebuild the jump integrator's queue and awake list from each grain's wake
+ * step (after a checkpoint was restored). */
+void gs_jump_restore(gs_sim *s);
+/* After a step of the skip integrator: refresh the free-flight certificates
+ * (gs_freeflight.c). */
+void gs_freeflight_update(gs_sim *s);
+
+/* Rebuild the neighbour lists only (after restoring a checkpointed state,
+ * whose accelerations are already known).  0, or -1 when out of memory. */
+int gs_sim_build_lists(gs_sim *s);
+/* Rebuild the neighbour lists from the positions saved at their last build
+ * (each grain's g[i].ref), as they were then: a resumed jump run must go on with the same
+ * lists, since its rounding depends on when they are rebuilt.  0, or -1. */
+int gs_sim_restore_lists(gs_sim *s);
+
+/* The force kernel both integrators share (gs_force.c). */
 /* Contacts of grain i with the plates and its listed scatterers, at floor
  * height zf and floor speed vzf; forces and torques added, contacts noted. */
 void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf);
 /* The contact of the pair (i, e->j), if any. */
 void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e);
-/* Move grain i and predict its velocity and spin (doc/model.md "Integration"),
- * with the same arithmetic as the step over every grain. */
-static inline void gs_predict_one(gs_sim *s, uint32_t i)
+/* The step's update (doc/model.md "Integration"), written once, for one
+ * grain; the plain step applies it over every grain in loops the compiler
+ * vectorises, the jump step to its awake grains:
+ *   move:    x += v dt + a dt^2/2, v* = v + a dt
+ *   spin:    w* = w + alpha dt
+ *   correct: v += (a + a_new) dt/2, a = a_new (a_new_z = F_z/m - g), and
+ *            the same for the spin with alpha_new = T/I. */
+static inline void gs_verlet_move(gs_body *b, gs_work *wk, double dt, double hdt2)
 {
-    double dt = s->m.dt, hdt2 = 0.5 * dt * dt;
-    gs_body *b = &s->s.b[i];
-    double *x = b->pos, *vs = s->wk[i].vstar;
-    const double *v = b->vel, *a = b->acc;
     for (int c = 0; c < 3; c++) {
-        x[c] += v[c] * dt + a[c] * hdt2;
-        vs[c] = v[c] + a[c] * dt;
-    }
-    if (s->m.any_friction) {
-        double *ws = s->wk[i].wstar;
-        const double *w = s->s.w[i].omega, *al = s->s.w[i].alpha;
-        for (int c = 0; c < 3; c++) ws[c] = w[c] + al[c] * dt;
+        b->pos[c] += b->vel[c] * dt + b->acc[c] * hdt2;
+        wk->vstar[c] = b->vel[c] + b->acc[c] * dt;
     }
 }
-/* Correct grain i (doc/model.md "Integration"): v += (a + a_new) dt/2 and
- * a = a_new for x and y, for z too when with_z (a_new_z = F_z/m - g), and
- * for the spin when there is friction.  The plain step corrects z of every
- * grain in a loop of its own; the arithmetic is the same. */
+static inline void gs_verlet_spin(const gs_spin *w, gs_work *wk, double dt)
+{
+    for (int c = 0; c < 3; c++) wk->wstar[c] = w->omega[c] + w->alpha[c] * dt;
+}
+static inline void gs_verlet_correct_z(gs_body *b, const gs_work *wk, double hdt, double im, double g)
+{
+    double an = wk->force[2] * im - g;
+    b->vel[2] += (b->acc[2] + an) * hdt;
+    b->acc[2] = an;
+}
+static inline void gs_verlet_correct_xy(gs_body *b, const gs_work *wk, double hdt, double im)
+{
+    for (int c = 0; c < 2; c++) {
+        double an = wk->force[c] * im;
+        b->vel[c] += (b->acc[c] + an) * hdt;
+        b->acc[c] = an;
+    }
+}
+static inline void gs_verlet_correct_spin(gs_spin *w, const gs_work *wk, double hdt, double iI)
+{
+    for (int c = 0; c < 3; c++) {
+        double aln = wk->torque[c] * iI;
+        w->omega[c] += (w->alpha[c] + aln) * hdt;
+        w->alpha[c] = aln;
+    }
+}
+/* Move grain i and predict its velocity and spin. */
+static inline void gs_predict_one(gs_sim *s, uint32_t i)
+{
+    double dt = s->m.dt;
+    gs_verlet_move(&s->s.b[i], &s->wk[i], dt, 0.5 * dt * dt);
+    if (s->m.any_friction) gs_verlet_spin(&s->s.w[i], &s->wk[i], dt);
+}
+/* Correct grain i: x and y, z too when with_z (the plain step corrects z
+ * of every grain in a loop of its own), and the spin when there is
+ * friction. */
 static inline void gs_correct_one(gs_sim *s, uint32_t i, double hdt, double im, double iI, double g, int with_z)
 {
-    gs_body *b = &s->s.b[i];
-    const double *f = s->wk[i].force;
-    double *v = b->vel, *a = b->acc;
-    for (int c = 0; c < 2; c++) {
-        double an = f[c] * im;
-        v[c] += (a[c] + an) * hdt;
-        a[c] = an;
-    }
-    if (with_z) {
-        double an = f[2] * im - g;
-        v[2] += (a[2] + an) * hdt;
-        a[2] = an;
-    }
-    if (s->m.any_friction) {
-        double *w = s->s.w[i].omega, *al = s->s.w[i].alpha;
-        const double *tq = s->wk[i].torque;
-        for (int c = 0; c < 3; c++) {
-            double aln = tq[c] * iI;
-            w[c] += (al[c] + aln) * hdt;
-            al[c] = aln;
-        }
-    }
+    gs_verlet_correct_xy(&s->s.b[i], &s->wk[i], hdt, im);
+    if (with_z) gs_verlet_correct_z(&s->s.b[i], &s->wk[i], hdt, im, g);
+    if (s->m.any_friction) gs_verlet_correct_spin(&s->s.w[i], &s->wk[i], hdt, iI);
 }
 /* Grain i's accelerations and spin are finite: a NaN or an infinity
  * anywhere makes their sum non-finite (finite values this large, 1e308,

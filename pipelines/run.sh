@@ -44,4 +44,4 @@ else
     s=$?
 fi
 [ $s -eq 0 ] || exit $s
-mv "$tmp" "$out" && rm -f "$ck" "$ck.prev" "$key"
+mv "$tmp" "$out" && rm -f "$ck" "$ck.prev" "$ck.tmp" "$key"

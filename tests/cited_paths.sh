@@ -2,7 +2,7 @@
 # cited_paths.sh -- the repository contains every file it cites.  TAP.
 #
 # A clone has only what is tracked, so a comment, a man page or a report that
-# sends the reader to "doc/model.md" or "lib/gs_contact.h" must name a file
+# sends the reader to "doc/model.md" or "lib/gs_law.h" must name a file
 # the repository has.  Every tracked text file is searched for words that
 # look like paths in this tree: a directory of the tree followed by a name
 # with an extension (doc/model.md, tests/stress/README.md, man5/gframe.5),

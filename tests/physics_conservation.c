@@ -107,7 +107,7 @@ static void test_energy(void)
     int rc = gs_sim_init(&s) || gs_sim_prime(&s);
     const long nsteps = 1000000, every = 100, ns = nsteps / every;
     double *e = malloc(ns * sizeof(double));
-    double e0 = gs_sim_energy(&s), mass = s.m.mass;
+    double e0 = sim_energy(&s), mass = s.m.mass;
     /* which contacts are on: grain pairs, floor, ceiling */
     unsigned char *in = calloc(n * n + 2 * n, 1);
     double q = GS_PI * GS_PI / 1e4 / 2; /* (pi dt/t_n)^2 / 2 */
@@ -138,7 +138,7 @@ static void test_energy(void)
             in[n * n + i] = (unsigned char)onf, in[n * n + n + i] = (unsigned char)onc;
         }
         if (k % every == 0) {
-            e[k / every - 1] = gs_sim_energy(&s);
+            e[k / every - 1] = sim_energy(&s);
             emax = fmax(emax, fabs(e[k / every - 1] - e0));
         }
     }
@@ -183,18 +183,18 @@ static void test_energy_scatterer(void)
     s.s.b[0].pos[0] = 2.05, s.s.b[0].pos[1] = 2, s.s.b[0].pos[2] = 0.33; /* contact at z = 0.316: after ~1000 steps */
     s.s.b[0].vel[2] = -20;
     int rc = gs_sim_init(&s) || gs_sim_prime(&s);
-    double e0 = gs_sim_energy(&s), worst = 0;
+    double e0 = sim_energy(&s), worst = 0;
     for (long k = 0; k < 3000 && !rc; k++) {
         rc = gs_sim_step(&s);
-        worst = fmax(worst, fabs(gs_sim_energy(&s) - e0));
+        worst = fmax(worst, fabs(sim_energy(&s) - e0));
     }
     double bound = (GS_PI * GS_PI / 1e4) * (0.25 + 0.5) * e0;
     int touched = s.c.contacts[GS_SCATTERER] > 0;
     if (!ok(!rc && touched && worst <= bound,
-            "gs_sim_energy includes scatterer overlaps: elastic bounce on a scatterer keeps the energy (worst |E - "
+            "sim_energy includes scatterer overlaps: elastic bounce on a scatterer keeps the energy (worst |E - "
             "E0|/E0 = %.2e; bound %.1e)",
             worst / e0, bound / e0))
-        diag("BUG (lib/gs_sim.c, gs_sim_energy): the elastic energy sums grain-grain, floor and ceiling overlaps "
+        diag("BUG (tests/sim_fixture.h, sim_energy): the elastic energy sums grain-grain, floor and ceiling overlaps "
              "but not sphere-scatterer ones (kappa[GS_SCATTERER] (rc_scat - r)^2 / 2), though gs_sim.h says "
              "\"the elastic energy in current overlaps\"");
     sim_release(&s);

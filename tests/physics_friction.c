@@ -194,7 +194,7 @@ static void test_slide(void)
     if (!ok(c.a_max < 1e-6 * MU * G, "capped: the friction force vanishes once the grain rolls (|a_x| <= %.3g cm/s^2 "
                                       "after t_r + 2000 dt; tol 1e-6 mu g)",
             c.a_max))
-        diag("BUG (lib/gs_contact.h, the friction cap): the force keeps reversing every step at %.3g cm/s^2 = "
+        diag("BUG (lib/gs_law.h, the friction cap): the force keeps reversing every step at %.3g cm/s^2 = "
              "%.1f%% of mu g; a gain c = 1 gives the predictor-cap map the undamped eigenvalue -1 (v does not see "
              "it: the trapezoid cancels it); c < 1 damps it",
              c.a_max, 100 * c.a_max / (MU * G));
@@ -355,7 +355,7 @@ static void test_hollow(void)
             "hollow, mu = %g (capped): at rest without chatter (|a_t| = %.3g cm/s^2, |alpha| = %.3g rad/s^2; tol 1e-6 g, "
             "1e-6 g/sigma)",
             MU, c.a_t, c.alpha))
-        diag("BUG (lib/gs_contact.h, the friction cap c m_t |v_t| / dt needs c x 2.80 < 1 here): in three contacts "
+        diag("BUG (lib/gs_law.h, the friction cap c m_t |v_t| / dt needs c x 2.80 < 1 here): in three contacts "
              "the alternating mode grows (largest mobility eigenvalue 2.80 / m_t) and saturates at the Coulomb force; "
              "the grain never comes to rest (spins at %.2e rad/s, sits %.1e cm off the rest height)",
              c.w, c.dz);

@@ -68,7 +68,7 @@ static void setup(gs_sim *s, const scene *sc, int jump)
     m->plate_friction = sc->centre ? GS_PLATE_CENTRE : GS_PLATE_CONTACT;
     uint32_t n = sc->n;
     sim_alloc(s, n);
-    s->jump = jump;
+    s->integrator = jump ? GS_JUMP : GS_PLAIN;
     gt_rng r;
     gt_rng_seed(&r, sc->seed);
     random_scatterers(s, &r, sc->nsub);
@@ -137,7 +137,7 @@ static void test_certificates(const scene *sc, long nsteps)
         rc = gs_sim_step(&s);
         const double *pos, *vel;
         gs_sim_view(&s, &pos, &vel, NULL);
-        double zf = gs_floor_z(&s.m, (double)s.s.step * s.m.dt);
+        double zf = floor_z(&s.m, (double)s.s.step * s.m.dt);
         if (k % 10 == 0) {
             lists_checked++;
             lists_bad += lists_wrong(&s, pos);
@@ -233,15 +233,15 @@ static void test_contacts(const scene *sc, long nsteps)
 int main(void)
 {
     const scene scenes[] = {
-        {"paper law, Gamma 3.5, e_n 0.36, L 4, 24 grains", 4, 3.5, 0.36, 24, 150, 1, 11, 0},
-        {"Gamma 7.2, e_n 1", 4, 7.2, 1.0, 24, 150, 1, 12, 0},
-        {"Gamma 3.5, e_n 0.36, dense (40 grains in L 4, phi 0.38)", 4, 3.5, 0.36, 40, 150, 1, 13, 0},
-        {"Gamma 7.2, e_n 0.36, no scatterers", 4, 7.2, 0.36, 24, 0, 1, 14, 0},
-        {"Gamma 3.5, e_n 0.36, L 8, 63 grains", 8, 3.5, 0.36, 63, 600, 1, 15, 0},
-        {"Gamma 1, e_n 0.36, 8 grains settling on the scatterers", 4, 1.0, 0.36, 8, 256, 1, 16, 0},
-        {"Gamma 20, e_n 0.36 (the plates at 52 cm/s)", 4, 20.0, 0.36, 24, 150, 1, 17, 0},
-        {"Gamma 20, e_n 1, no scatterers", 4, 20.0, 1.0, 24, 0, 1, 18, 0},
-        {"Gamma 3.5, e_n 0.36, the pure Coulomb law (chatter)", 4, 3.5, 0.36, 24, 150, 1, 19, 1},
+        {"paper law, Gamma 3.5, e_n 0.36, L 4, 24 grains", 4, 3.5, 0.36, 24, 150, 1, 11, 0, 0},
+        {"Gamma 7.2, e_n 1", 4, 7.2, 1.0, 24, 150, 1, 12, 0, 0},
+        {"Gamma 3.5, e_n 0.36, dense (40 grains in L 4, phi 0.38)", 4, 3.5, 0.36, 40, 150, 1, 13, 0, 0},
+        {"Gamma 7.2, e_n 0.36, no scatterers", 4, 7.2, 0.36, 24, 0, 1, 14, 0, 0},
+        {"Gamma 3.5, e_n 0.36, L 8, 63 grains", 8, 3.5, 0.36, 63, 600, 1, 15, 0, 0},
+        {"Gamma 1, e_n 0.36, 8 grains settling on the scatterers", 4, 1.0, 0.36, 8, 256, 1, 16, 0, 0},
+        {"Gamma 20, e_n 0.36 (the plates at 52 cm/s)", 4, 20.0, 0.36, 24, 150, 1, 17, 0, 0},
+        {"Gamma 20, e_n 1, no scatterers", 4, 20.0, 1.0, 24, 0, 1, 18, 0, 0},
+        {"Gamma 3.5, e_n 0.36, the pure Coulomb law (chatter)", 4, 3.5, 0.36, 24, 150, 1, 19, 1, 0},
         /* the centre law spins grains up at the plates and can add energy:
          * its plate contacts must break the energy bound */
         {"Gamma 7.2, e_n 1, plate friction on the centre", 4, 7.2, 1.0, 24, 150, 1, 20, 0, 1},

@@ -10,6 +10,7 @@
 
 #include "gs_model.h"
 #include "gs_sim.h"
+#include "gs_law.h"
 #include "gt_rng.h"
 
 #define UNUSED __attribute__((unused))
@@ -73,6 +74,52 @@ UNUSED static void place_grain(gs_sim *s, gt_rng *r, uint32_t i, double z0, doub
             return;
         }
     }
+}
+
+/* The floor's height at time t, A sin(w t), by the library's sine (the
+ * simulator takes it from a table, gs_drive.c). */
+UNUSED static double floor_z(const gs_model *m, double t) { return m->amplitude * sin(m->w * t); }
+
+/* Total mechanical energy (kinetic, rotational, gravitational, and the
+ * elastic energy of the current overlaps), by brute force over all pairs
+ * and scatterers, for the energy tests. */
+UNUSED static double sim_energy(gs_sim *s)
+{
+    const gs_model *m = &s->m;
+    const double *pos, *vel, *omega;
+    gs_sim_view(s, &pos, &vel, &omega);
+    double e = 0;
+    for (uint32_t i = 0; i < s->s.n; i++) {
+        const double *v = &vel[3 * i], *w = &omega[3 * i];
+        e += 0.5 * m->mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        e += 0.5 * m->inertia * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+        e += m->mass * m->gravity * pos[3 * i + 2];
+    }
+    /* elastic energy of grain-grain overlaps (walls are still in energy tests) */
+    for (uint32_t i = 0; i < s->s.n; i++)
+        for (uint32_t j = i + 1; j < s->s.n; j++) {
+            const double *x = pos;
+            double d[3] = {x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1], x[3 * i + 2] - x[3 * j + 2]};
+            d[0] -= m->L * nearbyint(d[0] / m->L);
+            d[1] -= m->L * nearbyint(d[1] / m->L);
+            double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            if (r < m->sigma) e += gs_law_energy(m, GS_SPHERE, m->sigma - r);
+        }
+    double zf = floor_z(m, (double)s->s.step * m->dt);
+    for (uint32_t i = 0; i < s->s.n; i++) {
+        const double *x = &pos[3 * i];
+        double h = x[2] - zf, hc = zf + m->gap - x[2];
+        if (h < m->radius) e += gs_law_energy(m, GS_FLOOR, m->radius - h);
+        if (hc < m->radius) e += gs_law_energy(m, GS_CEILING, m->radius - hc);
+        for (uint32_t k = 0; k < s->s.nsub; k++) {
+            double dx = x[0] - s->s.sub[2 * k], dy = x[1] - s->s.sub[2 * k + 1];
+            dx -= m->L * nearbyint(dx / m->L);
+            dy -= m->L * nearbyint(dy / m->L);
+            double r = sqrt(dx * dx + dy * dy + h * h);
+            if (r < m->rc_scat) e += gs_law_energy(m, GS_SCATTERER, m->rc_scat - r);
+        }
+    }
+    return e;
 }
 
 #endif

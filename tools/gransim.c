@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "gframe.h"
+#include "gs_law.h"
 #include "gs_sim.h"
 #include "gt_rng.h"
 #include "gtool.h"
@@ -315,8 +316,7 @@ static void resolve(run *r, const gt_opts *o)
     const char *integ = gt_str(o, "integrator");
     if (strcmp(integ, "jump") && strcmp(integ, "skip") && strcmp(integ, "plain"))
         gt_usage("--integrator: 'jump', 'skip' or 'plain', not '%s'", integ);
-    r->sim.jump = !strcmp(integ, "jump");
-    r->sim.skip = !strcmp(integ, "skip");
+    r->sim.integrator = !strcmp(integ, "jump") ? GS_JUMP : !strcmp(integ, "skip") ? GS_SKIP : GS_PLAIN;
     put_str(r, "integrator", integ);
     put_num(r, "gravity", m->gravity);
     put_num(r, "dt", m->dt);
@@ -354,19 +354,6 @@ static void alloc_state(gs_state *s)
     s->b = calloc((size_t)s->n + 1, sizeof *s->b);
     s->w = calloc((size_t)s->n + 1, sizeof *s->w);
     if (!s->b || !s->w) gt_die("out of memory");
-}
-
-/* The checkpoint keeps the state as five arrays of 3 n values: pos, vel,
- * omega, acc, alpha.  Field a of grain i: */
-static double *state_field(gs_state *s, uint32_t i, int a)
-{
-    switch (a) {
-    case 0: return s->b[i].pos;
-    case 1: return s->b[i].vel;
-    case 2: return s->w[i].omega;
-    case 3: return s->b[i].acc;
-    default: return s->w[i].alpha;
-    }
 }
 
 /* Random sequential placement between the plates, clear of the scatterers:
@@ -504,79 +491,9 @@ static void load_init(run *r, const char *path)
 
 /* ---- checkpoints ------------------------------------------------------- */
 
-/* Checkpoint items are little-endian, 8 bytes per number. */
-static void put_le_u64s(unsigned char *p, const uint64_t *v, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        for (int b = 0; b < 8; b++) p[8 * i + b] = (unsigned char)(v[i] >> (8 * b));
-}
-
-static void get_le_u64s(uint64_t *v, const unsigned char *p, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        uint64_t u = 0;
-        for (int b = 7; b >= 0; b--) u = (u << 8) | p[8 * i + b];
-        v[i] = u;
-    }
-}
-
-static void put_le_doubles(unsigned char *p, const double *v, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        uint64_t u;
-        memcpy(&u, &v[i], 8);
-        put_le_u64s(p + 8 * i, &u, 1);
-    }
-}
-
-static void get_le_doubles(double *v, const unsigned char *p, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        uint64_t u;
-        get_le_u64s(&u, p + 8 * i, 1);
-        memcpy(&v[i], &u, 8);
-    }
-}
-
-/* The jump integrator's "flight" item: who sleeps since when until when,
- * where the lists were built, and which certificates rely on free
- * neighbours (the state item holds the sleepers' anchors).  n u64 anchors,
- * n u64 wake steps, 2 n doubles ref, 2 n doubles sref, n relies bytes. */
-#define FLIGHT_BYTES(n) ((size_t)(n) * 49)
-
-static void pack_flight(unsigned char *p, const gs_sim *sim)
-{
-    size_t n = sim->s.n;
-    for (size_t i = 0; i < n; i++) {
-        const gs_grain *g = &sim->g[i];
-        put_le_u64s(p + 8 * i, &g->anchor, 1);
-        put_le_u64s(p + 8 * (n + i), &g->wake, 1);
-        put_le_doubles(p + 16 * (n + i), g->ref, 2);
-        put_le_doubles(p + 16 * (2 * n + i), g->sref, 2);
-        p[48 * n + i] = g->relies;
-    }
-}
-
-/* 0, or -1 when the wake steps do not fit the checkpoint's step. */
-static int unpack_flight(gs_sim *sim, const unsigned char *p)
-{
-    size_t n = sim->s.n;
-    for (size_t i = 0; i < n; i++) {
-        gs_grain *g = &sim->g[i];
-        get_le_u64s(&g->anchor, p + 8 * i, 1);
-        get_le_u64s(&g->wake, p + 8 * (n + i), 1);
-        get_le_doubles(g->ref, p + 16 * (n + i), 2);
-        get_le_doubles(g->sref, p + 16 * (2 * n + i), 2);
-        g->relies = p[48 * n + i];
-    }
-    for (size_t i = 0; i < n; i++)
-        if (sim->g[i].wake && (sim->g[i].wake <= sim->s.step || sim->g[i].anchor > sim->s.step)) return -1;
-    return 0;
-}
-
 /* The "meta" item: the integers a resumed run needs, little-endian u64. */
-enum { M_STEP, M_FRAME, M_BYTES, M_CRC, M_RNG0, M_RNG1, M_RNG2, M_RNG3, M_CSTEPS, M_CGS, M_CGSC, M_C0, M_C1, M_C2, M_C3,
-       M_O0, M_O1, M_O2, M_O3, M_COUNT };
+enum { M_STEP, M_FRAME, M_BYTES, M_CRC, M_RNG0, M_RNG1, M_RNG2, M_RNG3, M_COUNTERS,
+       M_COUNT = M_COUNTERS + GS_COUNTER_WORDS };
 
 /* Returns GF_EPIPE when the reader of standard output has gone away (the
  * checkpoint is still written: the run can go on into a file with -o), else
@@ -592,39 +509,31 @@ static int write_checkpoint(run *r)
     /* the output bytes the checkpoint vouches for must be on disk first */
     if (r->out_fd != 1 && fsync(r->out_fd) && errno != EINVAL) gt_die("%s: %s", r->output, strerror(errno));
     gf_writer_position(r->w, &bytes, &crc);
-    size_t m = 3 * (size_t)s->n;
-    unsigned char *state = malloc(5 * m * 8 + 1);
+    size_t state_len = gs_state_bytes(s->n);
+    unsigned char *state = malloc(state_len + 1);
     if (!state) gt_die("out of memory");
-    for (int a = 0; a < 5; a++)
-        for (uint32_t i = 0; i < s->n; i++) put_le_doubles(state + ((size_t)a * m + 3 * (size_t)i) * 8, state_field(s, i, a), 3);
+    gs_state_pack(s, state);
     uint64_t meta[M_COUNT] = {0};
     meta[M_STEP] = s->step;
     meta[M_FRAME] = r->frame_k;
     meta[M_BYTES] = bytes;
     meta[M_CRC] = crc;
     for (int k = 0; k < 4; k++) meta[M_RNG0 + k] = r->rng.s[k];
-    meta[M_CSTEPS] = r->sim.c.steps;
-    meta[M_CGS] = r->sim.c.grain_steps;
-    meta[M_CGSC] = r->sim.c.grain_steps_in_contact;
-    for (int k = 0; k < GS_NTYPES; k++) {
-        meta[M_C0 + k] = r->sim.c.contacts[k];
-        memcpy(&meta[M_O0 + k], &r->sim.c.max_overlap[k], 8);
-    }
+    gs_counters_pack(&r->sim.c, &meta[M_COUNTERS]);
     unsigned char metab[M_COUNT * 8];
-    put_le_u64s(metab, meta, M_COUNT);
+    gs_le_put_u64(metab, meta, M_COUNT);
     const char *outname = r->out_fd == 1 ? "-" : r->output_abs ? r->output_abs : r->output;
     /* the cadence, so that a resumed run goes on checkpointing as often */
     unsigned char everyb[8];
-    put_le_doubles(everyb, &r->ckpt_every, 1);
+    gs_le_put_double(everyb, &r->ckpt_every, 1);
     unsigned char *flight = NULL;
     size_t flight_len = 0;
-    if (r->sim.jump) {
-        flight_len = FLIGHT_BYTES(s->n);
+    if ((flight_len = gs_flight_bytes(&r->sim))) {
         flight = malloc(flight_len);
         if (!flight) gt_die("out of memory");
-        pack_flight(flight, &r->sim);
+        gs_flight_pack(&r->sim, flight);
     }
-    gf_item items[5] = {{"state", state, 5 * m * 8},
+    gf_item items[5] = {{"state", state, state_len},
                         {"meta", metab, sizeof metab},
                         {"output", outname, strlen(outname)},
                         {"checkpoint-every", everyb, sizeof everyb},
@@ -644,7 +553,7 @@ static int write_checkpoint(run *r)
     gf_writer *cw;
     rc = gf_writer_open(&cw, fd, tmp, r->scene, &co);
     if (!rc && s->nsub) rc = gf_writer_put_substrate(cw, s->nsub, s->sub);
-    if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, r->sim.jump ? 5 : 4);
+    if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, (r->sim.integrator == GS_JUMP) ? 5 : 4);
     if (!rc) rc = gf_writer_close(cw);
     else gf_writer_abandon(cw);
     if (rc) gt_die("cannot write checkpoint %s: %s", tmp, why(rc));
@@ -713,7 +622,7 @@ static void read_checkpoint(const char *path, checkpoint *ck)
                 memcpy(ck->state, it[i].data, it[i].size);
                 ck->state_len = it[i].size;
             } else if (!strcmp(it[i].name, "meta") && it[i].size == sizeof ck->meta) {
-                get_le_u64s(ck->meta, it[i].data, M_COUNT);
+                gs_le_get_u64(ck->meta, it[i].data, M_COUNT);
             } else if (!strcmp(it[i].name, "flight")) {
                 ck->flight = malloc(it[i].size + 1);
                 if (!ck->flight) gt_die("out of memory");
@@ -722,7 +631,7 @@ static void read_checkpoint(const char *path, checkpoint *ck)
             } else if (!strcmp(it[i].name, "output")) {
                 ck->output = strndup(it[i].data, it[i].size);
             } else if (!strcmp(it[i].name, "checkpoint-every") && it[i].size == 8) {
-                get_le_doubles(&ck->every, it[i].data, 1);
+                gs_le_get_double(&ck->every, it[i].data, 1);
                 ck->have_every = isfinite(ck->every) && ck->every >= 0;
             }
         }
@@ -764,7 +673,7 @@ static void finish_previous(const run *r, const checkpoint *ck)
     }
     if (rc)
         gt_warn("%s: cannot finish it at the checkpoint's %llu bytes (%s): keep only its frames before t = %.9g s "
-                "(gframe cut --to) before reading it with the new file",
+                "(gframe cat --to) before reading it with the new file",
                 prev, (unsigned long long)ck->meta[M_BYTES], why(rc), t);
     if (fd >= 0) close(fd);
 }
@@ -894,7 +803,7 @@ static void report_end(const run *r, double elapsed)
     gt_warn("neighbour lists built %llu times, every %.0f steps on average; rebuilt alone: %llu pair lists, %llu scatterer lists",
             (unsigned long long)r->sim.rebuilds, (double)c->steps / (double)(r->sim.rebuilds ? r->sim.rebuilds : 1),
             (unsigned long long)r->sim.pair_refreshes, (unsigned long long)r->sim.scat_refreshes);
-    if (r->sim.jump)
+    if (r->sim.integrator == GS_JUMP)
         gt_warn("free flights in closed form: %llu, %.0f steps long on average", (unsigned long long)c->sleeps,
                 (double)(c->grain_steps - c->grain_steps_searched) / (double)(c->sleeps ? c->sleeps : 1));
 }
@@ -1041,11 +950,9 @@ int main(int argc, char **argv)
     alloc_state(s);
     gt_rng_seed(&r.rng, r.seed);
     if (ckp) {
-        size_t m = 3 * (size_t)s->n;
-        if (ck.state_len != 5 * m * 8) gt_die("%s: checkpoint state does not match %u grains", gt_str(&o, "resume"), s->n);
-        for (int a = 0; a < 5; a++)
-            for (uint32_t i = 0; i < s->n; i++)
-                get_le_doubles(state_field(s, i, a), ck.state + ((size_t)a * m + 3 * (size_t)i) * 8, 3);
+        if (ck.state_len != gs_state_bytes(s->n))
+            gt_die("%s: checkpoint state does not match %u grains", gt_str(&o, "resume"), s->n);
+        gs_state_unpack(s, ck.state);
         s->step = ck.meta[M_STEP];
         r.frame_k = ck.meta[M_FRAME];
         for (int k = 0; k < 4; k++) r.rng.s[k] = ck.meta[M_RNG0 + k];
@@ -1056,23 +963,12 @@ int main(int argc, char **argv)
     }
     if (gs_sim_init(&r.sim)) gt_die("out of memory");
     if (ckp) {
-        r.sim.c.steps = ck.meta[M_CSTEPS];
-        r.sim.c.grain_steps = ck.meta[M_CGS];
-        r.sim.c.grain_steps_in_contact = ck.meta[M_CGSC];
-        for (int k = 0; k < GS_NTYPES; k++) {
-            r.sim.c.contacts[k] = ck.meta[M_C0 + k];
-            memcpy(&r.sim.c.max_overlap[k], &ck.meta[M_O0 + k], 8);
-        }
-        if (r.sim.jump) {
-            if (ck.flight_len != FLIGHT_BYTES(s->n))
-                gt_die("%s: checkpoint has no free-flight state for %u grains", gt_str(&o, "resume"), s->n);
-            if (unpack_flight(&r.sim, ck.flight))
-                gt_die("%s: checkpoint's free-flight state is inconsistent", gt_str(&o, "resume"));
-            if (gs_sim_restore_lists(&r.sim)) gt_die("out of memory");
-            gs_jump_restore(&r.sim);
-        } else if (gs_sim_build_lists(&r.sim)) {
-            gt_die("out of memory");
-        }
+        gs_counters_unpack(&r.sim.c, &ck.meta[M_COUNTERS]);
+        int rc = gs_sim_resume(&r.sim, ck.flight, ck.flight_len);
+        if (rc == GS_ECHECKPOINT)
+            gt_die("%s: checkpoint's free-flight state does not fit %u grains at step %llu", gt_str(&o, "resume"), s->n,
+                   (unsigned long long)s->step);
+        if (rc) gt_die("out of memory");
     } else if (gs_sim_prime(&r.sim)) {
         gt_die("out of memory");
     }

@@ -1,13 +1,18 @@
-/* gs_contact.h -- the contact law of doc/model.md, for one contact.
+/* gs_law.h -- the contact law of doc/model.md, everything of it in one
+ * place: its constants from (t_n, e_n), the force of one contact, the
+ * elastic energy a contact holds, the largest stable time step, and the
+ * restitution the clamped force really produces (gs_law.c).  A new law
+ * (Hertz-Mindlin, say) would be one such pair of files and the line of
+ * gs_model_derive that selects it.
  *
- * Inline because it sits in the innermost loop of the simulator.  The caller
+ * The force is inline because it sits in the innermost loop of the simulator.  The caller
  * gives the geometry (overlap, unit normal pointing from the other body to
  * grain i) and the velocity of i's contact point relative to the other
  * body's; the law gives the force on i and the torque on i.  For two grains
  * the other grain gets -F and the same torque (doc/model.md "Contacts").
  */
-#ifndef GS_CONTACT_H
-#define GS_CONTACT_H
+#ifndef GS_LAW_H
+#define GS_LAW_H
 
 #include <math.h>
 
@@ -56,5 +61,32 @@ static inline void gs_contact(const gs_model *m, int type, double xi, const doub
     T[1] += -R * (n[2] * Ft[0] - n[0] * Ft[2]);
     T[2] += -R * (n[0] * Ft[1] - n[1] * Ft[0]);
 }
+
+/* The constants of contact type k from its t_n, e_n and effective mass:
+ * kappa = m_eff (pi^2 + ln^2 e_n) / t_n^2, gamma = -2 m_eff ln(e_n) / t_n
+ * (doc/model.md "Contacts"). */
+void gs_law_constants(gs_model *m, int k);
+
+/* The elastic energy a contact of type k holds at overlap xi: kappa xi^2 / 2. */
+static inline double gs_law_energy(const gs_model *m, int k, double xi) { return 0.5 * m->kappa[k] * xi * xi; }
+
+/* Largest stable time step of the step (gs_sim.h) for contact type k: the
+ * linear map of (x, v, a) that velocity Verlet with the velocity predictor v*
+ * = v + a dt makes of a damped oscillator has spectral radius 1 at
+ * (2/w0)(sqrt(1+4z^2) - 2z), w0 = sqrt(kappa/m_eff), z = gamma / (2
+ * sqrt(kappa m_eff)).  (The central-difference limit (2/w0)(sqrt(1+z^2) - z)
+ * is larger: the predictor damps with a velocity half a step late.) */
+double gs_dt_limit(const gs_model *m, int k);
+
+/* The clamped linear spring-dashpot, solved exactly (Schwager and Poeschel,
+ * Granular Matter 9, 465, 2007): for a contact of collision time tn and
+ * nominal restitution en, the restitution really produced and the duration
+ * of the contact (until the force, clamped to be repulsive, first vanishes).
+ * Independent of the effective mass. */
+void gs_clamped_restitution(double tn, double en, double *e_real, double *duration);
+/* The nominal en for which the clamped model gives e_real; -1 if e_real is
+ * not reachable (it must lie in (e_min, 1], e_min about 0.135... see
+ * gransim(1)). */
+double gs_nominal_for_real(double tn, double e_real);
 
 #endif
