@@ -1,0 +1,172 @@
+"""Frame records to Frame objects: the checks and the delta-coding state.
+
+A FrameDecoder is the state of one pass through a trajectory, as the C
+reader keeps it (gf_reader.c, parse_frame): the fields asked for, each
+field's delta chain (whether the previous frame's block of the field can be
+referred to, and with which quantum), the grain count, which must never
+change, and the times, which must not decrease within a file and must
+increase from one file to the next.  The checks run in the C reader's
+order, so that both readers name the same fault.
+"""
+from .codec import Block, decode_blocks
+from .errors import Damage
+from .layout import (BLOCK_DELTA, BLOCK_HEADER, BLOCK_HEADER_LEN, F32, F64, FIELDS, FRAME_PREFIX,
+                     FRAME_PREFIX_LEN, MAX_GRAINS, QUANT, inflatable, inflate)
+
+_WIDTH = {F64: 8, F32: 4}
+
+
+class Frame:
+    """One frame: time (s), step, and the fields read, each an (N, 3)
+    float64 array in the stream's units: pos (cm, unwrapped), vel (cm/s),
+    omega (rad/s).  A field not asked for, or not in the stream, is None.
+    frame['pos'] is frame.pos."""
+
+    __slots__ = ("time", "step", "pos", "vel", "omega")
+
+    def __init__(self, time, step, pos=None, vel=None, omega=None):
+        self.time, self.step = time, step
+        self.pos, self.vel, self.omega = pos, vel, omega
+
+    @property
+    def n(self):
+        """The number of grains of the frame (0 when no field was read)."""
+        for a in (self.pos, self.vel, self.omega):
+            if a is not None:
+                return a.shape[0]
+        return 0
+
+    @property
+    def fields(self):
+        """Names of the fields this frame holds, in the stream's order."""
+        return tuple(f for f in FIELDS if getattr(self, f) is not None)
+
+    def __getitem__(self, field):
+        if field not in FIELDS:
+            raise KeyError(field)
+        return getattr(self, field)
+
+    def __repr__(self):
+        return "Frame(time=%r, step=%d, fields=%s)" % (self.time, self.step, ",".join(self.fields) or "none")
+
+
+class FrameDecoder:
+    """Decoding state of one reading pass.  want: the field numbers to
+    decode (others are skipped, never inflated).
+
+    decode() checks a frame record and inflates the blocks asked for; the
+    values are decoded by flush(), many frames at a time (codec.py), into
+    the Frame objects decode() returned.  Every check runs in decode(), in
+    the C reader's order, so a damaged frame is reported as soon as it is
+    read and flush() cannot fail."""
+
+    def __init__(self, want):
+        self.want = frozenset(want)
+        self.quantum = [None, None, None]  # per field: the quantum a delta block may refer to, if any
+        self.pending = [[], [], []]        # per field: Blocks not decoded yet
+        self.pending_bytes = 0
+        self.carry = [None, None, None]    # per field: integers of the last block decoded, if quant
+        self.n = None                      # grains, from the first frame read
+        self.last_time = None              # time of the last frame read
+        self.prev_file_last_time = None    # last frame time of the files before this one
+
+    def break_chains(self):
+        """No delta block may refer to the frames before this point."""
+        self.quantum = [None, None, None]
+
+    def next_file(self):
+        """A new file begins: delta chains do not cross files; its first
+        frame must come after the last frame so far."""
+        self.break_chains()
+        if self.last_time is not None:
+            self.prev_file_last_time = self.last_time
+
+    def restart(self):
+        """Reading jumps to a key frame (a seek): no chain, no time before."""
+        self.break_chains()
+        self.last_time = None
+
+    def decode(self, payload, file_frames):
+        """The Frame in a FRAM payload, its fields to be filled by flush();
+        file_frames: frames already read in this file.  Damage when the
+        record is malformed."""
+        size = len(payload)
+        if size < FRAME_PREFIX_LEN:
+            raise Damage("format", "frame record too short")
+        time, step, n, nblocks, _flags = FRAME_PREFIX.unpack_from(payload)
+        if time != time or time in (float("inf"), float("-inf")):
+            raise Damage("format", "frame time is not finite")
+        if n > MAX_GRAINS:
+            raise Damage("limit", "particle count")
+        if nblocks > len(FIELDS):
+            raise Damage("format", "too many blocks in a frame")
+        if self.n is not None and n != self.n:
+            raise Damage("format", "particle count changes between frames")
+        if self.last_time is not None and time < self.last_time:
+            if file_frames == 0:
+                raise Damage("sequence", "time goes back from the previous file")
+            raise Damage("format", "frame time goes back")
+        if file_frames == 0 and self.prev_file_last_time is not None and not time > self.prev_file_last_time:
+            raise Damage("sequence", "its first frame is not later than the previous file's last")
+        frame = Frame(time, step)
+        blocks = []
+        seen = set()
+        at = FRAME_PREFIX_LEN
+        for _ in range(nblocks):
+            if size - at < BLOCK_HEADER_LEN:
+                raise Damage("format", "block header past the record")
+            field, enc, width, bflags, raw, comp, _zero, quantum = BLOCK_HEADER.unpack_from(payload, at)
+            at += BLOCK_HEADER_LEN
+            if field >= len(FIELDS) or field in seen:
+                raise Damage("format", "unknown or repeated field in a frame")
+            seen.add(field)
+            if enc > QUANT:
+                raise Damage("format", "unknown encoding")
+            if comp > size - at:
+                raise Damage("format", "block data past the record")
+            if raw != 3 * n * _WIDTH.get(enc, width) or (enc == QUANT and not 1 <= width <= 8):
+                raise Damage("format", "block size does not match the particle count")
+            if not inflatable(raw, comp):
+                raise Damage("limit", "block claims more data than it can hold")
+            if field in self.want:
+                blocks.append((field, self._block(frame, field, enc, width, bflags & BLOCK_DELTA, quantum,
+                                                  payload[at:at + comp], raw)))
+            at += comp
+        if at != size:
+            raise Damage("format", "trailing bytes in a frame record")
+        # the frame is sound: its blocks join the chains
+        for field, block in blocks:
+            self.pending[field].append(block)
+            self.pending_bytes += len(block.body)
+            self.quantum[field] = block.quantum if block.encoding == QUANT else None
+        for field in range(len(FIELDS)):
+            if field not in seen:
+                self.quantum[field] = None  # a frame without a field breaks its chain
+        self.n = n
+        self.last_time = time
+        return frame
+
+    def _block(self, frame, field, enc, width, delta, quantum, data, raw):
+        """The checks gf_reader.c makes before and while decoding a block
+        asked for, and its inflated body."""
+        if delta and self.quantum[field] != quantum:
+            raise Damage("format", "delta-coded block without the frame it refers to")
+        try:
+            body = inflate(data, raw)
+        except Damage as d:
+            raise Damage(d.kind, "block data do not inflate") from None
+        if enc == QUANT and not 0 < quantum < float("inf") or enc != QUANT and delta:
+            raise Damage("format", "block values")
+        return Block(frame, enc, width, delta, quantum, body)
+
+    def flush(self):
+        """Decode every block read since the last flush into its Frame."""
+        for field, blocks in enumerate(self.pending):
+            if not blocks:
+                continue
+            values, self.carry[field] = decode_blocks(blocks, self.n, self.carry[field])
+            name = FIELDS[field]
+            for block, v in zip(blocks, values):
+                setattr(block.frame, name, v)
+            self.pending[field] = []
+        self.pending_bytes = 0

@@ -1,0 +1,152 @@
+"""Reading a trajectory's files in order: one pass, as the C tools make it.
+
+A Pass reads frame after frame across the files of one trajectory, with
+one FrameDecoder for the delta chains and the checks between files, and
+moves to the next file after each end record, as gf_reader_next_frame does.
+seek_time() is gf_reader_seek_time: on a regular file it finds, through the
+frame index, the first frame at or after a time (less a relative slack of
+1e-9, so that a time printed with %.17g selects its frame), goes back to
+the key frame at or before it and decodes forward from there; files that
+end before the time are skipped whole.  window() is the time window of
+gframe cat, dump and xyz (gt_window.c): frames up to a time (with the same
+slack), every k-th, and then the rest of the input read without decoding,
+so that damage after the window is still reported.
+"""
+from .errors import Damage, FormatError
+from .frames import FrameDecoder
+from .layout import FRAME, FRAME_KEY
+from .streamfile import StreamFile
+
+
+CHUNK_FRAMES = 256     # frames decoded together (one numpy pass per field and encoding)
+CHUNK_BYTES = 1 << 22  # ... or fewer when their inflated blocks reach this
+
+
+def slack(t):
+    """The tolerance of a time given by a user: 1e-9 relative, at least 1e-9 s."""
+    return 1e-9 * max(1.0, abs(t))
+
+
+class Pass:
+    """One front-to-back reading of the files, decoding the fields `want`
+    (field numbers).  first: the trajectory's first StreamFile (scene and
+    substrate the other files must repeat)."""
+
+    def __init__(self, paths, first, want, fresh=None):
+        self.paths, self.first = paths, first
+        self.cur = 0
+        self.file = fresh or StreamFile(paths[0])  # fresh: the first file, opened and not read on yet
+        self.decoder = FrameDecoder(want)
+
+    def close(self):
+        self.file.close()
+
+    def _start_file(self, i):
+        self.file.close()
+        self.cur = i
+        self.file = StreamFile(self.paths[i], self.first)
+
+    def next_frame(self):
+        """The next Frame of the trajectory, or None after the last file's
+        end record."""
+        while True:
+            f = self.file
+            if f.ended:
+                if self.cur + 1 >= len(self.paths):
+                    return None
+                self.decoder.next_file()
+                self._start_file(self.cur + 1)
+                continue
+            rtype, payload = f.next_record()
+            if rtype == FRAME:
+                try:
+                    frame = self.decoder.decode(payload, f.frames)
+                except Damage as d:
+                    raise f.error(d) from None
+                f.frames += 1
+                return frame
+
+    def _first_from(self, t):
+        """Read on to the first frame at or after t (less the slack)."""
+        while True:
+            frame = self.next_frame()
+            if frame is None or frame.time >= t - slack(t):
+                return frame
+            if self.decoder.pending_bytes >= CHUNK_BYTES:
+                self.decoder.flush()  # frames passed over: decoded only for the chains
+
+    def seek_time(self, t):
+        """The first frame at or after time t (None when there is none),
+        found through the index on regular files, by reading on otherwise."""
+        while self.file.seekable:
+            f = self.file
+            index = f.ensure_index()
+            times = index["time"]
+            late = ~(times < t - slack(t))
+            i = int(late.argmax()) if late.any() else len(index)
+            if i == len(index) and self.cur + 1 < len(self.paths):
+                # the whole file is before t: on to the next one
+                if len(index):
+                    self.decoder.last_time = self.decoder.prev_file_last_time = float(times[-1])
+                self.decoder.break_chains()
+                self._start_file(self.cur + 1)
+                continue
+            if i == len(index):
+                break  # past the end: reading on gives what is left (nothing) and the end
+            k = i
+            while k > 0 and not index[k]["flags"] & FRAME_KEY:
+                k -= 1
+            if not f.index_trusted:
+                # an index read from the file may be stale: check the two
+                # entries relied on, rebuild from the records if either lies
+                good = f.entry_valid(index[k]) and f.entry_valid(index[i])
+                f.fp.seek(f.offset)
+                if not good:
+                    f.rebuild_index()
+                    continue
+            # Reading on is right when the target is ahead and no key frame
+            # lies between here and it (the decoding state is then what it needs).
+            forward = index[i]["offset"] >= f.offset and index[k]["offset"] < f.offset
+            if not forward:
+                f.seek_to(index[k], k)
+                self.decoder.restart()
+            break
+        return self._first_from(t)
+
+
+def window(paths, first, want, t_from=None, t_to=None, every=1, chunk=CHUNK_FRAMES, fresh=None):
+    """Frames of the window [t_from, t_to] (either may be None), every
+    every-th of them from the first; a generator.  Frames are decoded
+    `chunk` at a time (or CHUNK_BYTES of inflated blocks), and when damage
+    is met the frames before it are given, then the FormatError raised."""
+    p = Pass(paths, first, want, fresh)
+    batch = []
+    try:
+        seen = 0
+        try:
+            frame = p.seek_time(t_from) if t_from is not None else p.next_frame()
+            while frame is not None:
+                if t_to is not None and frame.time > t_to + slack(t_to):
+                    break
+                if seen % every == 0:
+                    batch.append(frame)
+                seen += 1
+                if len(batch) >= chunk or p.decoder.pending_bytes >= CHUNK_BYTES:
+                    p.decoder.flush()
+                    yield from batch
+                    batch = []
+                frame = p.next_frame()
+        except FormatError:
+            p.decoder.flush()
+            yield from batch
+            raise
+        p.decoder.flush()
+        yield from batch
+        if frame is not None:
+            # past the window: the rest is checked, not decoded
+            p.decoder.want = frozenset()
+            p.decoder.break_chains()
+            while p.next_frame() is not None:
+                pass
+    finally:
+        p.close()
