@@ -7,7 +7,8 @@
 #   make fuzz            libFuzzer on the stream reader and the scene parser (clang)
 #   make demo            run the main pipeline on a small default scene (seconds once built)
 #   make bench           speed measurements (not assertions), machine noted
-#   make install PREFIX=/usr/local   programs, libgframe, header, pkg-config, man pages
+#   make install PREFIX=/usr/local   programs, libgframe, header, pkg-config, man pages,
+#                        the Python reader (python/granular) for Debian's python3
 #   make clean
 
 CC ?= cc
@@ -27,6 +28,15 @@ O := build
 endif
 
 ALL_CFLAGS = $(DEFS) $(WARN) $(CFLAGS) -Ilib
+
+# The Python reader (python/granular) is tested and installed for Debian's
+# python3, the one the package python3-numpy serves (a python3 first on PATH,
+# such as pyenv's, often has no numpy); PYTHON=... picks another.  It goes
+# where that python3 looks: /usr/lib/python3/dist-packages for PREFIX=/usr,
+# PREFIX/lib/pythonX.Y/dist-packages otherwise (on the path for /usr/local).
+PYTHON ?= $(if $(wildcard /usr/bin/python3),/usr/bin/python3,python3)
+PYTHON_VERSION = $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null)
+PYTHONDIR ?= $(if $(filter /usr,$(PREFIX)),$(PREFIX)/lib/python3/dist-packages,$(PREFIX)/lib/python$(or $(PYTHON_VERSION),3)/dist-packages)
 BIN := $(O)/bin
 
 TOOLS := $(basename $(notdir $(wildcard tools/*.c)))
@@ -95,7 +105,7 @@ TOOL_TEST_ENV := $(if $(SANITIZE),ASAN_OPTIONS=detect_leaks=0)
 check: all $(TESTS)
 	@command -v prove >/dev/null || { echo "make: prove (Debian package perl) is needed to run the tests" >&2; exit 1; }
 	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f $(TESTS)
-	$(TOOL_TEST_ENV) GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f tests/*.sh
+	$(TOOL_TEST_ENV) GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) PYTHON=$(PYTHON) prove -f tests/*.sh
 
 # Slower checks: cross-checks against MDAnalysis (Debian python3-mdanalysis)
 # and the quick preset of the figure pipeline.
@@ -164,11 +174,16 @@ install: all
 	install -m 644 man/man1/*.1 $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 644 man/man3/*.3 $(DESTDIR)$(PREFIX)/share/man/man3
 	install -m 644 man/man5/*.5 $(DESTDIR)$(PREFIX)/share/man/man5
+	install -d $(DESTDIR)$(PYTHONDIR)/granular
+	install -m 644 python/granular/*.py $(DESTDIR)$(PYTHONDIR)/granular
 
 uninstall:
 	rm -f $(TOOLS:%=$(DESTDIR)$(PREFIX)/bin/%) $(DESTDIR)$(PREFIX)/lib/libgframe.a \
 	  $(DESTDIR)$(PREFIX)/include/gframe.h $(DESTDIR)$(PREFIX)/lib/pkgconfig/gframe.pc
 	cd man && for f in */*.[135]; do rm -f $(DESTDIR)$(PREFIX)/share/man/$$f; done
+	cd python/granular && for f in *.py; do rm -f $(DESTDIR)$(PYTHONDIR)/granular/$$f; done
+	rm -rf $(DESTDIR)$(PYTHONDIR)/granular/__pycache__
+	if [ -d $(DESTDIR)$(PYTHONDIR)/granular ]; then rmdir $(DESTDIR)$(PYTHONDIR)/granular; fi
 
 clean:
 	rm -rf build build-san
