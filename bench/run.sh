@@ -6,8 +6,8 @@
 #   sh bench/run.sh BIN_DIR BENCH_BUILD_DIR
 #
 # Sections: the frame format (bytes per particle-frame of each encoding and
-# what it does to D, T_g and g(r); read speed against plain inflate; XTC at
-# equal precision), then the simulator.
+# what it does to D, T_g and g(r); read speed against plain inflate; the
+# Python reader into numpy; XTC at equal precision), then the simulator.
 set -eu
 BIN=$1
 BB=$2
@@ -60,6 +60,10 @@ echo
 echo "== frame format: read speed (best of 7), default encoding"
 "$BIN/gframe" cat --encoding quant -o "$D/default.gfr" "$REAL"
 "$BB/readspeed" "$D/default.gfr" 7
+
+echo
+echo "== frame format: a trajectory into numpy: the Python reader against gframe dump | numpy.loadtxt and libgframe"
+sh "$HERE/python_read.sh" "$BIN" "$BB"
 
 echo
 echo "== frame format: positions against GROMACS XTC at equal precision (MDAnalysis)"
