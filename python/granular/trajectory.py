@@ -117,7 +117,9 @@ class Trajectory:
 
     def stack(self, field="pos", t_from=None, t_to=None, every=1):
         """(times, values): the frame times (T,) and one field of every
-        frame of the window (T, N, 3), float64, only that field decoded."""
+        frame of the window (T, N, 3), float64, only that field decoded.
+        (For several fields, one pass reads the file once:
+        frames = list(t.window(...)); numpy.stack([f.vel for f in frames]).)"""
         if field not in FIELDS:
             raise ValueError("unknown field %r: the fields are pos, vel and omega" % (field,))
         if t_from is not None and t_to is not None and t_from > t_to:
