@@ -39,9 +39,10 @@ Trajectory
                                  the last end record.
     window(t_from=None, t_to=None, every=1, fields=None)
                                  the frames with t_from <= time <= t_to (s,
-                                 relative slack 1e-9), every every-th, as
-                                 gframe dump --from --to --every: t_from is
-                                 found through the index on regular files;
+                                 less or plus 1e-9 max(1, |t|) s), every
+                                 every-th, as gframe dump --from --to
+                                 --every: t_from is found through the index
+                                 on regular files;
                                  the input after the window is still read
                                  (not decoded), so damage there is reported.
     stack(field='pos', t_from=None, t_to=None, every=1)
@@ -83,7 +84,7 @@ MDAnalysis
         velocities, cm read as Angstrom and s as ps.  ImportError without
         MDAnalysis (Debian package python3-mdanalysis).
 
-Needs numpy; Python 3.7 or later.  The format is specified in gframe(5);
+Needs numpy (tested with Python 3.11 and numpy 1.24, Debian 12).  The format is specified in gframe(5);
 the C library and tools are described in gframe(3) and gframe(1).
 """
 from .errors import FormatError

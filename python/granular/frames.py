@@ -17,24 +17,16 @@ _WIDTH = {F64: 8, F32: 4}
 
 
 class Frame:
-    """One frame: time (s), step, and the fields read, each an (N, 3)
-    float64 array in the stream's units: pos (cm, unwrapped), vel (cm/s),
-    omega (rad/s).  A field not asked for, or not in the stream, is None.
-    frame['pos'] is frame.pos."""
+    """One frame: time (s), step, n (grains), and the fields read, each an
+    (n, 3) float64 array in the stream's units: pos (cm, unwrapped), vel
+    (cm/s), omega (rad/s).  A field not asked for, or not in the stream, is
+    None.  frame['pos'] is frame.pos."""
 
-    __slots__ = ("time", "step", "pos", "vel", "omega")
+    __slots__ = ("time", "step", "n", "pos", "vel", "omega")
 
-    def __init__(self, time, step, pos=None, vel=None, omega=None):
-        self.time, self.step = time, step
+    def __init__(self, time, step, n, pos=None, vel=None, omega=None):
+        self.time, self.step, self.n = time, step, n
         self.pos, self.vel, self.omega = pos, vel, omega
-
-    @property
-    def n(self):
-        """The number of grains of the frame (0 when no field was read)."""
-        for a in (self.pos, self.vel, self.omega):
-            if a is not None:
-                return a.shape[0]
-        return 0
 
     @property
     def fields(self):
@@ -47,7 +39,8 @@ class Frame:
         return getattr(self, field)
 
     def __repr__(self):
-        return "Frame(time=%r, step=%d, fields=%s)" % (self.time, self.step, ",".join(self.fields) or "none")
+        return "Frame(time=%r, step=%d, n=%d, fields=%s)" % (self.time, self.step, self.n,
+                                                           ",".join(self.fields) or "none")
 
 
 class FrameDecoder:
@@ -108,7 +101,7 @@ class FrameDecoder:
             raise Damage("format", "frame time goes back")
         if file_frames == 0 and self.prev_file_last_time is not None and not time > self.prev_file_last_time:
             raise Damage("sequence", "its first frame is not later than the previous file's last")
-        frame = Frame(time, step)
+        frame = Frame(time, step, n)
         blocks = []
         seen = set()
         at = FRAME_PREFIX_LEN

@@ -96,6 +96,10 @@ class Trajectory:
     def __exit__(self, *exc):
         self.close()
 
+    def __del__(self):
+        if getattr(self, "_first", None) is not None:  # not when __init__ failed
+            self.close()
+
     # ---- front to back ----------------------------------------------------
 
     def __iter__(self):
@@ -103,15 +107,12 @@ class Trajectory:
 
     def window(self, t_from=None, t_to=None, every=1, fields=None):
         """Iterate over the frames with t_from <= time <= t_to (seconds; each
-        bound optional, with a relative slack of 1e-9), every every-th from
-        the first, as gframe dump --from --to --every gives them.  fields:
-        which to decode (default: those asked for at open).  After the
-        window the rest of the input is read, CRC-checked but not decoded,
-        so damage after it is reported too."""
-        if t_from is not None and t_to is not None and t_from > t_to:
-            raise ValueError("t_from %g is after t_to %g" % (t_from, t_to))
-        if every < 1:
-            raise ValueError("every must be at least 1")
+        bound optional, less or plus a slack of 1e-9 max(1, |t|) s), every
+        every-th from the first, as gframe dump --from --to --every gives
+        them.  fields: which to decode (default: those asked for at open).
+        After the window the rest of the input is read, CRC-checked but not
+        decoded, so damage after it is reported too."""
+        _check_window(t_from, t_to, every)
         want = self._want if fields is None else parse_fields(fields)
         return window(self.paths, self._first, want, t_from, t_to, int(every), fresh=self._take_fresh())
 
@@ -122,8 +123,7 @@ class Trajectory:
         frames = list(t.window(...)); numpy.stack([f.vel for f in frames]).)"""
         if field not in FIELDS:
             raise ValueError("unknown field %r: the fields are pos, vel and omega" % (field,))
-        if t_from is not None and t_to is not None and t_from > t_to:
-            raise ValueError("t_from %g is after t_to %g" % (t_from, t_to))
+        _check_window(t_from, t_to, every)
         times, values = [], []
         frames = window(self.paths, self._first, parse_fields([field]), t_from, t_to, int(every),
                         chunk=1 << 62, fresh=self._take_fresh())
@@ -287,6 +287,15 @@ class Trajectory:
                 decoder.flush()  # frames on the way: decoded only for the chains
         raise FormatError(f.name, f.rec_record, f.rec_offset, "format",
                           "the frame index does not match the records")
+
+
+def _check_window(t_from, t_to, every):
+    """The rules of gframe's window options (gt_window_init): ValueError
+    for a window that ends before it begins or an every below 1."""
+    if t_from is not None and t_to is not None and t_from > t_to:
+        raise ValueError("t_from %g is after t_to %g" % (t_from, t_to))
+    if every < 1:
+        raise ValueError("every must be at least 1")
 
 
 class _FileIndex:
