@@ -4,8 +4,11 @@ decoded many frames at a time.
 A block holds 3 N values ordered by component, then by grain (x0 .. x(N-1),
 y0 .., z0 ..), each W little-endian bytes, byte-shuffled: plane k holds byte
 k of every value.  The blocks of many frames with the same encoding and
-width are joined and unshuffled by one reshape and transpose, which also
-turns the component-major order into the (N, 3) layout of the result.
+width are joined and unshuffled together: f64 and f32 by one reshape and
+transpose, which also turns the component-major order into the (N, 3)
+layout of the result; quant by shifting each byte plane into 64-bit
+integers, one contiguous sweep per plane (three times faster than moving
+single bytes), the (N, 3) transpose coming with the final multiplication.
 
 quant values are integers Q (zigzag-mapped to unsigned), or with the delta
 flag the differences from the same grain and component in the previous
