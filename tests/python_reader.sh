@@ -80,7 +80,8 @@ ok $made "gransim writes the streams: f64, f32, quant, mixed, coarse quanta, fie
 
 # A run resumed into a second file: the checkpoint (t = 0.4 s) continued with
 # -o part2.gfr; the first part is the run's frames before part2's first.
-"$S" --resume ck -o part2.gfr -q
+# (ck.prev: every run leaves a final checkpoint; the one before it is 0.4 s)
+"$S" --resume ck.prev -o part2.gfr -q 2>/dev/null
 t2=$("$G" dump --fields pos part2.gfr | awk '!/^#/ { print $1; exit }')
 t1=$("$G" dump --fields pos quant.gfr | awk -v t2="$t2" '!/^#/ && $1 < t2 { t = $1 } END { print t }')
 "$G" cat --to "$t1" -o part1.gfr quant.gfr &&

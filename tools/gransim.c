@@ -653,8 +653,9 @@ static int same_file(const char *a, const char *b)
     return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
-/* Resuming into a new file: the file the checkpoint vouches for is cut back
- * to those bytes and closed with its index and end record, so that it and
+/* Resuming into a new file after a kill: the file the checkpoint vouches
+ * for, cut short without its end record, is cut back to those bytes and
+ * closed with its index and end record, so that it and
  * the new file, read in order (gframe cat FIRST NEW), give the frames of an
  * uninterrupted run; the frames it held past the checkpoint are computed
  * again into the new file.  When that file cannot be finished (gone,
@@ -664,6 +665,28 @@ static void finish_previous(const run *r, const checkpoint *ck)
 {
     const char *prev = ck->output;
     double t = (double)ck->meta[M_STEP] * r->sim.m.dt;
+    /* a complete stream (its end record there: a run stopped by a signal,
+     * or one that finished) is left as it is; only one a kill cut short is
+     * finished */
+    gf_reader *rd = NULL;
+    const char *paths[] = {prev};
+    double last = -INFINITY;
+    int complete = 0;
+    if (gf_reader_open(&rd, paths, 1) == GF_OK) {
+        gf_frame f;
+        int rrc;
+        gf_reader_want(rd, 0);
+        while ((rrc = gf_reader_next_frame(rd, &f)) == GF_OK) last = f.time;
+        complete = rrc == GF_END;
+    }
+    gf_reader_close(rd);
+    if (complete) {
+        if (last > t * (1 + 1e-12))
+            gt_warn("%s: complete, with frames past the checkpoint's t = %.9g s that the new file repeats: read "
+                    "the two with gframe cat --to %.9g for the first",
+                    prev, t, t);
+        return;
+    }
     int fd = open(prev, O_RDWR), rc = GF_ESYS;
     gf_writer *w = NULL;
     if (fd >= 0) {
