@@ -373,8 +373,8 @@ if [ -n "$LONG_POINTS$BIG_POINTS" ]; then
         eval "T=\$OUT_$i/tables F=\$OUT_$i/figs law=\$LAW_$i"
         echo "### Plate friction on the $law velocity"
         echo
-        echo "| point | D, $TIME s runs | D, the check's runs | agree? | D over later windows | local slope: fit window, later | C(t)/C(0) at 1, 2, 5 s | Green-Kubo D at $FIT_TO s; at the last lag |"
-        echo "|---|---|---|---|---|---|---|---|"
+        echo "| point | D, $TIME s runs | D, the check's runs | agree? | D over later windows | local slope: fit window, later | C(t)/C(0) at 1, 2, 5 s | C(t) | Green-Kubo D at $FIT_TO s; at the last lag |"
+        echo "|---|---|---|---|---|---|---|---|---|"
         for p in $LONG_POINTS $BIG_POINTS; do
             [ -s "$T/D-$p.txt" ] || continue
             case $p in *-t*) base=${p%-t*} ;; *) base=${p%-L*} ;; esac
@@ -394,8 +394,14 @@ if [ -n "$LONG_POINTS$BIG_POINTS" ]; then
             vac=$(awk '!/^#/ { if (!n++) c0 = $2; for (k = 1; k <= 3; k++) if (!done[k] && $1 >= tt[k] * 0.9999) { v[k] = sprintf("%.4f ± %.4f", $2 / c0, $3 / c0); done[k] = 1 } }
                 BEGIN { tt[1] = 1; tt[2] = 2; tt[3] = 5 } END { printf "%s; %s; %s", v[1], v[2], v[3] }' "$T/vacf-$p.txt")
             gk=$(awk -v f1="$FIT_TO" '!/^#/ { if ($1 <= f1 * 1.0001) a = $5; b = $5; t = $1 } END { printf "%.3f; %.3f at %.3g s", a, b, t }' "$T/vacf-$p.txt")
+            # from when on C is within 2 SE of 0 at every lag (no tail the
+            # runs can see), and the largest |C|/SE beyond 1 s
+            zero=$(awk '!/^#/ { n++; t[n] = $1; c[n] = $2; e[n] = $3 }
+                END { z = t[n]; for (i = n; i >= 1; i--) { if (c[i] > 2 * e[i] || c[i] < -2 * e[i]) break; z = t[i] }
+                      for (i = 1; i <= n; i++) if (t[i] >= 1 && e[i] > 0) { q = (c[i] < 0 ? -c[i] : c[i]) / e[i]; if (q > m) m = q }
+                      printf "0 within 2 SE from %.3g s on; beyond 1 s at most %.1f SE", z, m }' "$T/vacf-$p.txt")
             set -- $(D $base) $(D $p)
-            echo "| $p | $(pm $1 $2) | $(pm $3 $4) | $(yes_no $agree) | ${later# } | $sl | $vac | $gk |"
+            echo "| $p | $(pm $1 $2) | $(pm $3 $4) | $(yes_no $agree) | ${later# } | $sl | $vac | $zero | $gk |"
         done
         echo
         i=$((i + 1))
