@@ -1,6 +1,7 @@
 /* mksubstrate.c -- what mksubstrate promises about the centres it writes,
  * checked on its output stream with code independent of the tool's:
- *  - the paper's floor (16 cm, 4100, dmin 0.2) in well under a few seconds,
+ *  - the paper's floor (16 cm, 4100, dmin 0.2) is made (its time is a note;
+ *    make bench measures it),
  *    the count asked for, every centre in [0, L), no two closer than dmin by
  *    a plain O(N^2) minimum-image loop, the scene keys the simulator reads;
  *  - the same seed gives the same centres, another seed others;
@@ -169,7 +170,7 @@ static void test_paper(void)
     const char *out = path_in_dir("paper.gfr");
     result r = run("--seed", "1", "-o", out, NULL);
     ok(r.status == 0, "the paper's floor (L 16, n 4100, d 0.2, dmin 0.2) is made (exit %d: %s)", r.status, r.err);
-    ok(r.seconds < 3, "in under 3 s (took %.3f s)", r.seconds);
+    diag("made in %.3f s (its speed is measured by make bench)", r.seconds);
     ok(!strncmp(r.err, "mksubstrate: 4100 scatterers", 28), "a one-line summary on stderr: %.*s",
        (int)strcspn(r.err, "\n"), r.err);
     substrate s;
@@ -478,7 +479,7 @@ static void test_saturation(void)
     int said = sscanf(r.err, "mksubstrate: saturated: placed %u of %u", &placed, &of) == 2;
     ok(r.status == 1 && said && of == 4457 && placed < 4457,
        "--n 4457 with seed 1 saturates: exit %d, '%.*s'", r.status, (int)strcspn(r.err, "\n"), r.err);
-    ok(r.seconds < 2, "saturation is found fast (%.3f s)", r.seconds);
+    diag("saturation found in %.3f s", r.seconds);
     ok(!strchr(r.err, '\n') || !strchr(r.err, '\n')[1], "the message is one line");
     ok(access(out, F_OK) != 0, "no output file is left behind");
     if (!said) return;

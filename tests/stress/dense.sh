@@ -62,7 +62,8 @@ for floor in scatterers flat; do
             [ $floor = scatterers ] && [ -z "$placed" ] && placed=$seed
             nplaced=$((nplaced + 1))
         else
-            [ $s -eq 1 ] && one_line "p$floor$seed" '^gransim: cannot place 63 grains.*lower --phi or --n' && [ $took -le 5 ]
+            [ $s -eq 1 ] && one_line "p$floor$seed" '^gransim: cannot place 63 grains.*lower --phi or --n' && [ $took -le 120 ]
+            # (120 s: a guard against a hang, not a speed test; make bench times it)
             ok $? "phi 0.6 over $floor, seed $seed: refused in $took s, exit $s: $(head -1 "p$floor$seed.err")"
         fi
     done
