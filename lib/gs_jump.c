@@ -36,8 +36,9 @@
 
 /* ---- the queue of sleepers: a binary heap by wake step, indexed ---------- */
 
-/* heap[p] holds grain hg[p] and its wake step hk[p] side by side, so the
- * sifting reads no other array */
+/* Place p of the heap holds grain heap[p] and its wake step hkey[p] (two
+ * arrays indexed alike), so the sifting reads nothing of the grains;
+ * hpos[i] is grain i's place */
 static void heap_set(gs_sim *s, uint32_t p, uint32_t i, uint64_t key)
 {
     s->heap[p] = i;

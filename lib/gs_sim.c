@@ -14,15 +14,15 @@
 #include "gs_sim.h"
 #include "gs_step.h"
 
-static void *xcalloc(size_t n, size_t size, int *bad)
+static void *calloc_or_flag(size_t n, size_t size, int *bad)
 {
     void *p = calloc(n ? n : 1, size);
     if (!p) *bad = 1;
     return p;
 }
 
-/* As xcalloc, starting on a cache line, for the per-grain records. */
-static void *xcalloc_lines(size_t n, size_t size, int *bad)
+/* As calloc_or_flag, starting on a cache line, for the per-grain records. */
+static void *calloc_lines_or_flag(size_t n, size_t size, int *bad)
 {
     size_t bytes = ((n ? n : 1) * size + 63) / 64 * 64; /* aligned_alloc wants a multiple of the alignment */
     void *p = aligned_alloc(64, bytes);
@@ -47,26 +47,26 @@ int gs_sim_init(gs_sim *s)
     if (!(s->skin > 0)) s->skin = (s->integrator == GS_JUMP ? GS_SKIN_JUMP : GS_SKIN_STEP) * s->m.sigma;
     if (s->integrator != GS_JUMP) s->skin_scat = s->skin;
     else if (!(s->skin_scat > 0)) s->skin_scat = GS_SKIN_SCAT_JUMP * s->m.sigma;
-    s->wk = xcalloc_lines(n, sizeof *s->wk, &bad);
+    s->wk = calloc_lines_or_flag(n, sizeof *s->wk, &bad);
     /* one record a cache line (gs_sim.h) */
     _Static_assert(sizeof(gs_grain) == 64, "gs_grain is one cache line");
-    s->g = xcalloc_lines(n, sizeof *s->g, &bad);
-    s->eel = xcalloc(n, sizeof(double), &bad);
-    s->cell_next = xcalloc(n, sizeof(uint32_t), &bad);
-    s->cell_prev = xcalloc(n, sizeof(uint32_t), &bad);
-    s->cell_of = xcalloc(n, sizeof(uint32_t), &bad);
-    s->nb_added = xcalloc(n, sizeof(uint32_t), &bad);
-    s->next_search = xcalloc(n, sizeof(uint64_t), &bad);
-    s->tlist = xcalloc(n, sizeof(uint32_t), &bad);
-    s->prev_tlist = xcalloc(n, sizeof(uint32_t), &bad);
-    s->busy = xcalloc(n, sizeof(uint32_t), &bad);
-    s->act = xcalloc(n, sizeof(uint32_t), &bad);
-    s->heap = xcalloc(n, sizeof(uint32_t), &bad);
-    s->hpos = xcalloc(n, sizeof(uint32_t), &bad);
-    s->hkey = xcalloc(n, sizeof(uint64_t), &bad);
-    s->view_pos = xcalloc(3 * (size_t)n, sizeof(double), &bad);
-    s->view_vel = xcalloc(3 * (size_t)n, sizeof(double), &bad);
-    s->view_omega = xcalloc(3 * (size_t)n, sizeof(double), &bad);
+    s->g = calloc_lines_or_flag(n, sizeof *s->g, &bad);
+    s->eel = calloc_or_flag(n, sizeof(double), &bad);
+    s->cell_next = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->cell_prev = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->cell_of = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->nb_added = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->next_search = calloc_or_flag(n, sizeof(uint64_t), &bad);
+    s->tlist = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->prev_tlist = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->busy = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->act = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->heap = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->hpos = calloc_or_flag(n, sizeof(uint32_t), &bad);
+    s->hkey = calloc_or_flag(n, sizeof(uint64_t), &bad);
+    s->view_pos = calloc_or_flag(3 * (size_t)n, sizeof(double), &bad);
+    s->view_vel = calloc_or_flag(3 * (size_t)n, sizeof(double), &bad);
+    s->view_omega = calloc_or_flag(3 * (size_t)n, sizeof(double), &bad);
     s->all_busy = 1;
     /* Grain cells at least as wide as the list range sigma + skin; with
      * fewer than 3 per side the stencil would see a cell twice: all pairs. */
@@ -74,15 +74,15 @@ int gs_sim_init(gs_sim *s)
     s->nc = (int)floor(L / (s->m.sigma + s->skin));
     if (s->nc < 3) s->nc = 0;
     s->cell = s->nc ? L / s->nc : L;
-    s->cell_head = xcalloc(s->nc ? (size_t)s->nc * s->nc : 1, sizeof(uint32_t), &bad);
+    s->cell_head = calloc_or_flag(s->nc ? (size_t)s->nc * s->nc : 1, sizeof(uint32_t), &bad);
     /* Scatterer grid: cells at least the list range rc + skin. */
     s->ns = (int)floor(L / (s->m.rc_scat + s->skin_scat));
     if (s->ns < 3) s->ns = 1;
     s->scell = L / s->ns;
     size_t ncell = (size_t)s->ns * s->ns;
-    s->sgrid_start = xcalloc(ncell + 1, sizeof(uint32_t), &bad);
-    s->sgrid = xcalloc(nsub, sizeof *s->sgrid, &bad);
-    s->drive_tab = xcalloc(2 * GS_DRIVE_BLOCK, sizeof(double), &bad);
+    s->sgrid_start = calloc_or_flag(ncell + 1, sizeof(uint32_t), &bad);
+    s->sgrid = calloc_or_flag(nsub, sizeof *s->sgrid, &bad);
+    s->drive_tab = calloc_or_flag(2 * GS_DRIVE_BLOCK, sizeof(double), &bad);
     if (bad) return -1;
     gs_drive_init(s);
     /* counting sort of scatterers by cell (stable: index order within a cell) */

@@ -95,7 +95,7 @@ UNUSED static double sim_energy(gs_sim *s)
         e += 0.5 * m->inertia * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
         e += m->mass * m->gravity * pos[3 * i + 2];
     }
-    /* elastic energy of grain-grain overlaps (walls are still in energy tests) */
+    /* the elastic energy of every overlap: grain-grain, then plates and scatterers */
     for (uint32_t i = 0; i < s->s.n; i++)
         for (uint32_t j = i + 1; j < s->s.n; j++) {
             const double *x = pos;
