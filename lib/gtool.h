@@ -32,7 +32,11 @@ typedef struct {
     const char *unit;  /* for --help: "cm", "s", "" */
     const char *help;  /* one line */
     char shortopt;     /* 0 or a letter, e.g. 'o' */
+    int flags;         /* GT_RECORDED: a parameter of the physics, written to the stream's scene */
+    const char *from;  /* its default follows this other parameter (gransim's n from phi), or NULL */
 } gt_param;
+/* gt_param.flags */
+#define GT_RECORDED 1
 
 typedef struct {
     const char *prog;       /* name in messages */

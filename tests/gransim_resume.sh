@@ -508,6 +508,13 @@ for change in "--en 0.5" "--mu 0.3" "--phi 0.3" "--gamma 7.2" "--plate-friction 
     [ $s -eq 2 ] && grep -q '^gransim: .*resum' opt.err && cmp -s b.gfr orig.gfr
     ok $? "--resume with $change is refused with exit 2, the output untouched (status $s: $(head -1 opt.err))"
 done
+# a run of another integrator resumes with it, without repeating
+# --integrator (the integrator is recorded: the checkpoint's is restored)
+"$S" "${SCENE[@]}" --time 0.05 --integrator plain -o plain-int.gfr --checkpoint ck-int 2>/dev/null &&
+    "$S" --resume ck-int --time 0.1 -q 2>int.err && "$G" info plain-int.gfr 2>/dev/null | grep -q 'integrator = plain'
+s=$?
+ok $s "a plain run is extended by --resume without --integrator, and goes on with plain (status $s)"
+[ $s -ne 0 ] && diag int.err
 # the original options, repeated in other spellings, change nothing
 "$S" --resume ckb --checkpoint ckb -q --L 4.0 --n 12 --tn 7.1e-5 --en 0.36 --mu 0.25 --gamma 3.5 --encoding f64 \
     --quantum-pos 1e-8 --transient 1e-2 --time $T 2>opt.err && same_frames ../a.gfr b.gfr

@@ -32,55 +32,59 @@
 #include "gt_rng.h"
 #include "gtool.h"
 
-/* Parameters that describe the run (recorded in the scene) come first; the
- * I/O ones after "output" are not part of the physics and are not recorded. */
+/* One table drives the options, --help, the man-page check, the scene file,
+ * and resuming: GT_RECORDED marks the parameters of the run (written to the
+ * stream's scene, restored from a checkpoint, never changed by a resume but
+ * for time), `from` the option whose value a parameter's default follows
+ * (--n from --phi): given, it overrides what the checkpoint recorded of the
+ * other.  The rest is input and output, not part of the run. */
 static const gt_param params[] = {
-    {"L", GT_NUM, "16", "cm", "side of the periodic square box", 0},
-    {"n", GT_INT, NULL, "", "number of grains (default: from --phi)", 0},
-    {"phi", GT_NUM, "0.15", "", "packing fraction N pi sigma^2 / (4 L^2)", 0},
-    {"sigma", GT_NUM, "0.44", "cm", "grain diameter", 0},
-    {"density", GT_NUM, "7.8", "g/cm^3", "grain density (steel)", 0},
-    {"gap", GT_NUM, NULL, "cm", "plate separation h (default 1.6 sigma + sigma_hs/4)", 0},
-    {"freq", GT_NUM, "60", "Hz", "drive frequency f", 0},
-    {"amplitude", GT_NUM, NULL, "cm", "drive amplitude A (default: from --gamma)", 0},
-    {"gamma", GT_NUM, "3.5", "", "dimensionless acceleration (2 pi f)^2 A / g", 0},
-    {"tn", GT_NUM, "7.1e-5", "s", "collision time t_n of every contact", 0},
-    {"en", GT_NUM, "0.36", "", "restitution sphere-sphere", 0},
-    {"en-scatterer", GT_NUM, NULL, "", "restitution sphere-scatterer (default: --en)", 0},
-    {"en-plate", GT_NUM, "0.878", "", "restitution sphere-plate (floor and ceiling)", 0},
-    {"restitution", GT_STR, "nominal", "", "nominal: e_n sets the damping as in the paper; real: e_n is the restitution the clamped law must produce", 0},
+    {"L", GT_NUM, "16", "cm", "side of the periodic square box", 0, GT_RECORDED, NULL},
+    {"n", GT_INT, NULL, "", "number of grains (default: from --phi)", 0, GT_RECORDED, "phi"},
+    {"phi", GT_NUM, "0.15", "", "packing fraction N pi sigma^2 / (4 L^2)", 0, GT_RECORDED, NULL},
+    {"sigma", GT_NUM, "0.44", "cm", "grain diameter", 0, GT_RECORDED, NULL},
+    {"density", GT_NUM, "7.8", "g/cm^3", "grain density (steel)", 0, GT_RECORDED, NULL},
+    {"gap", GT_NUM, NULL, "cm", "plate separation h (default 1.6 sigma + sigma_hs/4)", 0, GT_RECORDED, NULL},
+    {"freq", GT_NUM, "60", "Hz", "drive frequency f", 0, GT_RECORDED, NULL},
+    {"amplitude", GT_NUM, NULL, "cm", "drive amplitude A (default: from --gamma)", 0, GT_RECORDED, "gamma"},
+    {"gamma", GT_NUM, "3.5", "", "dimensionless acceleration (2 pi f)^2 A / g", 0, GT_RECORDED, NULL},
+    {"tn", GT_NUM, "7.1e-5", "s", "collision time t_n of every contact", 0, GT_RECORDED, NULL},
+    {"en", GT_NUM, "0.36", "", "restitution sphere-sphere", 0, GT_RECORDED, NULL},
+    {"en-scatterer", GT_NUM, NULL, "", "restitution sphere-scatterer (default: --en)", 0, GT_RECORDED, "en"},
+    {"en-plate", GT_NUM, "0.878", "", "restitution sphere-plate (floor and ceiling)", 0, GT_RECORDED, NULL},
+    {"restitution", GT_STR, "nominal", "", "nominal: e_n sets the damping as in the paper; real: e_n is the restitution the clamped law must produce", 0, GT_RECORDED, NULL},
+    /* a shorthand for the four below, which are what the scene records */
     {"mu", GT_NUM, "0.25", "", "Coulomb friction of every surface", 0},
-    {"mu-sphere", GT_NUM, NULL, "", "friction sphere-sphere (default: --mu)", 0},
-    {"mu-scatterer", GT_NUM, NULL, "", "friction sphere-scatterer (default: --mu)", 0},
-    {"mu-floor", GT_NUM, NULL, "", "friction sphere-floor (default: --mu)", 0},
-    {"mu-ceiling", GT_NUM, NULL, "", "friction sphere-ceiling (default: --mu)", 0},
-    {"friction", GT_STR, "capped", "", "capped: |F_t| <= 0.1 m_t |v_t| / dt, so sliding stops without chatter; pure: the plain Coulomb law", 0},
-    {"plate-friction", GT_STR, "contact", "", "which velocity the floor's and ceiling's friction acts on: contact (the contact point's, v - R w x n: rigid-body mechanics) or centre (the grain's centre, v: gives the paper's VDF peak, not energy-consistent)", 0},
-    {"gravity", GT_NUM, "981", "cm/s^2", "gravitational acceleration", 0},
-    {"dt", GT_NUM, NULL, "s", "time step (default t_n/100)", 0},
-    {"transient", GT_NUM, "10", "s", "simulated time before recording starts", 0},
-    {"time", GT_NUM, "40", "s", "simulated time recorded", 0},
-    {"every", GT_NUM, "0.01", "s", "time between frames", 0},
-    {"fields", GT_STR, "pos,vel,omega", "", "fields written: pos, vel, omega", 0},
-    {"encoding", GT_STR, "quant", "", "f64, f32 or quant, or per field: pos=quant,vel=f32", 0},
-    {"quantum-pos", GT_NUM, GF_XSTR(GF_QUANTUM_POS), "cm", "position step of the quant encoding", 0},
-    {"quantum-vel", GT_NUM, GF_XSTR(GF_QUANTUM_VEL), "cm/s", "velocity step of the quant encoding", 0},
-    {"quantum-omega", GT_NUM, GF_XSTR(GF_QUANTUM_OMEGA), "rad/s", "angular velocity step of the quant encoding", 0},
-    {"key-interval", GT_INT, "100", "frames", "a key frame (no delta coding) every this many", 0},
-    {"level", GT_INT, "6", "", "deflate level, 1 (fast) to 9 (small)", 0},
-    {"seed", GT_INT, "1", "", "seed of the initial conditions", 0},
-    {"substrate", GT_STR, NULL, "", "substrate stream from mksubstrate (default: a flat floor)", 0},
-    {"init", GT_STR, NULL, "", "initial state: the first frame of this stream (default: random)", 0},
-    {"max-overlap", GT_NUM, "0.05", "sigma", "stop when an overlap exceeds this fraction of sigma", 0},
+    {"mu-sphere", GT_NUM, NULL, "", "friction sphere-sphere (default: --mu)", 0, GT_RECORDED, "mu"},
+    {"mu-scatterer", GT_NUM, NULL, "", "friction sphere-scatterer (default: --mu)", 0, GT_RECORDED, "mu"},
+    {"mu-floor", GT_NUM, NULL, "", "friction sphere-floor (default: --mu)", 0, GT_RECORDED, "mu"},
+    {"mu-ceiling", GT_NUM, NULL, "", "friction sphere-ceiling (default: --mu)", 0, GT_RECORDED, "mu"},
+    {"friction", GT_STR, "capped", "", "capped: |F_t| <= 0.1 m_t |v_t| / dt, so sliding stops without chatter; pure: the plain Coulomb law", 0, GT_RECORDED, NULL},
+    {"plate-friction", GT_STR, "contact", "", "which velocity the floor's and ceiling's friction acts on: contact (the contact point's, v - R w x n: rigid-body mechanics) or centre (the grain's centre, v: gives the paper's VDF peak, not energy-consistent)", 0, GT_RECORDED, NULL},
+    {"gravity", GT_NUM, "981", "cm/s^2", "gravitational acceleration", 0, GT_RECORDED, NULL},
+    {"dt", GT_NUM, NULL, "s", "time step (default t_n/100)", 0, GT_RECORDED, "tn"},
+    {"transient", GT_NUM, "10", "s", "simulated time before recording starts", 0, GT_RECORDED, NULL},
+    {"time", GT_NUM, "40", "s", "simulated time recorded", 0, GT_RECORDED, NULL},
+    {"every", GT_NUM, "0.01", "s", "time between frames", 0, GT_RECORDED, NULL},
+    {"fields", GT_STR, "pos,vel,omega", "", "fields written: pos, vel, omega", 0, GT_RECORDED, NULL},
+    {"encoding", GT_STR, "quant", "", "f64, f32 or quant, or per field: pos=quant,vel=f32", 0, GT_RECORDED, NULL},
+    {"quantum-pos", GT_NUM, GF_XSTR(GF_QUANTUM_POS), "cm", "position step of the quant encoding", 0, GT_RECORDED, NULL},
+    {"quantum-vel", GT_NUM, GF_XSTR(GF_QUANTUM_VEL), "cm/s", "velocity step of the quant encoding", 0, GT_RECORDED, NULL},
+    {"quantum-omega", GT_NUM, GF_XSTR(GF_QUANTUM_OMEGA), "rad/s", "angular velocity step of the quant encoding", 0, GT_RECORDED, NULL},
+    {"key-interval", GT_INT, "100", "frames", "a key frame (no delta coding) every this many", 0, GT_RECORDED, NULL},
+    {"level", GT_INT, "6", "", "deflate level, 1 (fast) to 9 (small)", 0, GT_RECORDED, NULL},
+    {"seed", GT_INT, "1", "", "seed of the initial conditions", 0, GT_RECORDED, NULL},
+    {"substrate", GT_STR, NULL, "", "substrate stream from mksubstrate (default: a flat floor)", 0, GT_RECORDED, NULL},
+    {"init", GT_STR, NULL, "", "initial state: the first frame of this stream (default: random)", 0, GT_RECORDED, NULL},
+    {"max-overlap", GT_NUM, "0.05", "sigma", "stop when an overlap exceeds this fraction of sigma", 0, GT_RECORDED, NULL},
     {"output", GT_STR, "-", "", "output stream file", 'o'},
     {"checkpoint", GT_STR, NULL, "", "checkpoint file, written atomically", 0},
     {"checkpoint-every", GT_NUM, "0", "s", "simulated time between checkpoints (0: only on SIGINT/SIGTERM)", 0},
     {"resume", GT_STR, NULL, "", "continue the run saved in this checkpoint", 0},
     {"quiet", GT_FLAG, NULL, "", "no start-up report, progress line or summary", 'q'},
     {"progress-every", GT_NUM, "60", "s", "wall-clock seconds between progress lines when stderr is not a terminal (0: none)", 0},
-    {"integrator", GT_STR, "jump", "", "jump: grains provably in free flight advanced in closed form (equal to plain up to rounding); skip: their contact search skipped, each step still taken (the same bits as plain); plain: every grain searched every step", 0},
+    {"integrator", GT_STR, "jump", "", "jump: grains provably in free flight advanced in closed form (equal to plain up to rounding); skip: their contact search skipped, each step still taken (the same bits as plain); plain: every grain searched every step", 0, GT_RECORDED, NULL},
     {NULL}};
-#define FIRST_IO_PARAM "output"
 
 static const gt_tool tool = {"gransim", "[OPTION...] [-o OUT]",
                              "Simulate the shaken quasi-2D granular gas of the paper and write a frame stream "
@@ -131,16 +135,6 @@ static const char *why(int rc)
 static const char *const type_name[GS_NTYPES] = {"sphere-sphere", "sphere-scatterer", "sphere-floor", "sphere-ceiling"};
 
 /* ---- parameters -------------------------------------------------------- */
-
-static int is_io_param(const char *key)
-{
-    int io = 0;
-    for (const gt_param *p = params; p->key; p++) {
-        if (!strcmp(p->key, FIRST_IO_PARAM)) io = 1;
-        if (!strcmp(p->key, key)) return io;
-    }
-    return 0;
-}
 
 static double opt_or(const gt_opts *o, const char *key, double fallback, double lo, double hi)
 {
@@ -345,6 +339,11 @@ static void resolve(run *r, const gt_opts *o)
         snprintf(key, sizeof key, "restitution-real-%s", type_name[k] + 7);
         put_num(r, key, e);
     }
+    /* the table says what the scene holds: a parameter of the run left out
+     * above would escape the resume's comparison */
+    for (const gt_param *p = params; p->key; p++)
+        if ((p->flags & GT_RECORDED) && gt_str(o, p->key) && !gf_scene_get(r->scene, p->key))
+            gt_die("internal error: the run's parameter %s is not recorded in the scene", p->key);
 }
 
 /* ---- initial state ----------------------------------------------------- */
@@ -884,9 +883,6 @@ static void check_checkpoint_path(const char *path)
  * different --substrate or --init is refused here. */
 static void apply_checkpoint_scene(gt_opts *o, const gf_scene *s)
 {
-    static const char *const derived[][2] = {{"phi", "n"},          {"gamma", "amplitude"}, {"tn", "dt"},
-                                             {"en", "en-scatterer"}, {"mu", "mu-sphere"},    {"mu", "mu-scatterer"},
-                                             {"mu", "mu-floor"},     {"mu", "mu-ceiling"}};
     int np = 0;
     while (params[np].key) np++;
     int *user = malloc((size_t)np * sizeof *user);
@@ -894,7 +890,7 @@ static void apply_checkpoint_scene(gt_opts *o, const gf_scene *s)
     for (int i = 0; i < np; i++) user[i] = o->given[i] > 0;
     for (int i = 0; i < np; i++) {
         const char *key = params[i].key;
-        if (is_io_param(key)) continue;
+        if (!(params[i].flags & GT_RECORDED)) continue;
         const char *v = gf_scene_get(s, key);
         if (user[i]) {
             if ((!strcmp(key, "substrate") || !strcmp(key, "init")) && (!v || strcmp(v, o->value[i])))
@@ -902,10 +898,9 @@ static void apply_checkpoint_scene(gt_opts *o, const gf_scene *s)
             continue;
         }
         int by_default = 0;
-        for (size_t d = 0; d < sizeof derived / sizeof derived[0]; d++)
-            if (!strcmp(derived[d][1], key))
-                for (int j = 0; j < np; j++)
-                    if (user[j] && !strcmp(params[j].key, derived[d][0])) by_default = 1;
+        if (params[i].from)
+            for (int j = 0; j < np; j++)
+                if (user[j] && !strcmp(params[j].key, params[i].from)) by_default = 1;
         if (!v || by_default) continue; /* not recorded (--mu), or set by a given option */
         free(o->value[i]);
         o->value[i] = strdup(v);
