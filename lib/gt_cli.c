@@ -326,10 +326,15 @@ long gt_int(const gt_opts *o, const char *key, long lo, long hi)
  * was committed: a gt_die between gt_output_open and gt_output_commit must
  * not leave a half-written file behind. */
 static const char *pending_tmp;
+static int pending_fd = -1;
 
 static void remove_pending(void)
 {
-    if (pending_tmp) unlink(pending_tmp);
+    /* only while it is still ours (the lock is held through pending_fd) */
+    struct stat a, b;
+    if (pending_tmp && pending_fd >= 0 && !fstat(pending_fd, &a) && !lstat(pending_tmp, &b) &&
+        a.st_ino == b.st_ino && a.st_dev == b.st_dev)
+        unlink(pending_tmp);
 }
 
 static int isatty_path(const char *path)
@@ -340,10 +345,18 @@ static int isatty_path(const char *path)
     return t;
 }
 
+/* Is fd still the file named path? */
+static int still_named(int fd, const char *path)
+{
+    struct stat a, b;
+    return !fstat(fd, &a) && !lstat(path, &b) && a.st_ino == b.st_ino && a.st_dev == b.st_dev;
+}
+
 void gt_output_open(gt_output *out, const char *path, int binary)
 {
     memset(out, 0, sizeof *out);
     out->binary = binary;
+    out->lockfd = -1;
     if (!path || !strcmp(path, "-")) {
         if (binary && isatty(1))
             gt_usage("refusing to write a binary stream to a terminal (use -o FILE or a pipe)");
@@ -356,24 +369,55 @@ void gt_output_open(gt_output *out, const char *path, int binary)
      * temporary file renamed over it would replace it. */
     struct stat st;
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (S_ISDIR(st.st_mode)) gt_die("%s: %s", path, strerror(EISDIR));
         if (binary && isatty_path(path))
             gt_usage("refusing to write a binary stream to a terminal (use -o FILE or a pipe)");
         out->fd = open(path, O_WRONLY);
         if (out->fd < 0) gt_die("cannot open %s: %s", path, strerror(errno));
         return;
     }
-    size_t len = strlen(path) + 16;
+    /* An existing file: replaced only if it could be written in place (a
+     * read-only output is refused, as gransim refuses it), and locked, so
+     * that a second writer of it stops at once. */
+    int fd = open(path, O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0 && errno != ENOENT)
+        gt_die("%s: %s%s", path, strerror(errno),
+               errno == EACCES || errno == EPERM || errno == EROFS ? " (a file that cannot be written is not replaced)"
+                                                                    : "");
+    mode_t mask = umask(0);
+    umask(mask);
+    mode_t mode = 0666 & ~mask;
+    if (fd >= 0) {
+        gt_lock_or_die(fd, path);
+        out->lockfd = fd;
+        struct stat old;
+        if (!fstat(fd, &old)) mode = old.st_mode & 07777; /* replaced, it keeps its mode */
+    }
+    size_t len = strlen(path) + 8;
     out->tmp = malloc(len);
     if (!out->tmp) gt_die("out of memory");
-    snprintf(out->tmp, len, "%s.tmpXXXXXX", path);
-    out->fd = mkstemp(out->tmp);
-    if (out->fd < 0) gt_die("cannot create %s: %s", out->tmp, strerror(errno));
+    snprintf(out->tmp, len, "%s.tmp", path);
+    for (;;) {
+        out->fd = open(out->tmp, O_RDWR | O_CREAT | O_NOFOLLOW | O_NOCTTY | O_CLOEXEC, 0666);
+        if (out->fd < 0) gt_die("cannot create %s: %s", out->tmp, strerror(errno));
+        gt_lock_or_die(out->fd, path);
+        if (still_named(out->fd, out->tmp)) break;
+        close(out->fd); /* renamed into place by the writer before us: a new one */
+    }
+    if (ftruncate(out->fd, 0)) gt_die("cannot create %s: %s", out->tmp, strerror(errno));
     static int registered;
     if (!registered && !atexit(remove_pending)) registered = 1;
     pending_tmp = out->tmp;
-    mode_t mask = umask(0);
-    umask(mask);
-    fchmod(out->fd, 0666 & ~mask); /* mkstemp made it 0600: give it the usual mode */
+    pending_fd = out->fd;
+    fchmod(out->fd, mode); /* a left-over temporary file may have had another mode */
+}
+
+const char *gt_output_name(const gt_output *out) { return out->path ? out->path : "(stdout)"; }
+
+static void release_lock(gt_output *out)
+{
+    if (out->lockfd >= 0) close(out->lockfd);
+    out->lockfd = -1;
 }
 
 void gt_output_commit(gt_output *out)
@@ -391,19 +435,24 @@ void gt_output_commit(gt_output *out)
         gt_output_abort(out);
         gt_die("%s: %s", out->path, strerror(e));
     }
+    /* keep the lock (a duplicate of the descriptor) until the file is in place */
+    int keep = dup(out->fd);
     if (close(out->fd)) {
         int e = errno;
-        out->fd = -1;
+        out->fd = keep;
         gt_output_abort(out);
         gt_die("%s: %s", out->path, strerror(e));
     }
-    out->fd = -1;
+    out->fd = keep;
     if (rename(out->tmp, out->path)) {
         int e = errno;
         gt_output_abort(out);
         gt_die("cannot move output into place as %s: %s", out->path, strerror(e));
     }
-    if (pending_tmp == out->tmp) pending_tmp = NULL;
+    if (pending_tmp == out->tmp) pending_tmp = NULL, pending_fd = -1;
+    if (out->fd >= 0) close(out->fd);
+    out->fd = -1;
+    release_lock(out);
     free(out->tmp);
     free(out->path);
     out->tmp = out->path = NULL;
@@ -412,12 +461,22 @@ void gt_output_commit(gt_output *out)
 void gt_output_abort(gt_output *out)
 {
     if (!out->path) return;
+    if (out->tmp && out->fd >= 0 && still_named(out->fd, out->tmp)) unlink(out->tmp);
     if (out->fd >= 0) close(out->fd);
-    if (out->tmp) unlink(out->tmp);
-    if (pending_tmp == out->tmp) pending_tmp = NULL;
+    out->fd = -1;
+    if (pending_tmp == out->tmp) pending_tmp = NULL, pending_fd = -1;
     free(out->tmp);
-    free(out->path);
-    out->tmp = out->path = NULL;
+    out->tmp = NULL;
+    release_lock(out);
+    /* out->path stays, for the message that follows */
+}
+
+void gt_output_fail(gt_output *out, int rc)
+{
+    int e = errno;
+    gt_output_abort(out);
+    if (rc == GF_EPIPE) exit(GT_EXIT_OK); /* our reader stopped early: end quietly */
+    gt_die("%s: %s%s%s", gt_output_name(out), gf_strerror(rc), rc == GF_ESYS ? ": " : "", rc == GF_ESYS ? strerror(e) : "");
 }
 
 FILE *gt_text_open(const char *path, gt_output *out)
@@ -436,6 +495,9 @@ void gt_text_close(FILE *f, gt_output *out)
     }
     if (fflush(f) || ferror(f)) {
         int e = errno;
+        int keep = dup(out->fd);
+        fclose(f); /* closes out->fd: keep a duplicate, so that the abort knows the file */
+        out->fd = keep;
         gt_output_abort(out);
         gt_die("%s: %s", out->path, strerror(e));
     }

@@ -85,19 +85,36 @@ int gt_parse_double(const char *s, double *v);
 int gt_parse_long(const char *s, long *v);
 
 /* Open an output for binary stream data: "-" or NULL is stdout, refused when
- * it is a terminal.  Files are written under a temporary name and moved into
- * place by gt_output_commit, so a failure never leaves a half-written file. */
+ * it is a terminal.  Files are written under a temporary name (PATH.tmp) and
+ * moved into place by gt_output_commit, so a failure never leaves a
+ * half-written file.  Devices and fifos (/dev/null) are written in place.
+ * One policy for every tool:
+ *  - an existing file is replaced only when it could be written in place:
+ *    a read-only PATH (or one in a read-only place) is refused, exit 1, as
+ *    gransim refuses it;
+ *  - one writer per file: PATH (when it exists) and PATH.tmp are locked
+ *    (gt_lock_or_die) until the commit, so a second program writing the same
+ *    output stops at once, exit 1, naming the file and the process holding it.
+ * Exits 1 with a message on any failure. */
 typedef struct {
     int fd;
-    char *path;  /* final path, NULL for stdout */
-    char *tmp;   /* temporary path */
+    char *path;  /* final path, NULL for stdout; kept after gt_output_abort for messages */
+    char *tmp;   /* temporary path, NULL for stdout and devices */
     int binary;
+    int lockfd;  /* the existing PATH, held locked until the commit, or -1 */
 } gt_output;
 void gt_output_open(gt_output *out, const char *path, int binary);
-/* fsync (files), close, rename into place; exits 1 with a message on failure. */
+/* fsync (files), rename into place, close; exits 1 with a message on failure. */
 void gt_output_commit(gt_output *out);
-/* Remove the temporary file (after an error). */
+/* Remove the temporary file (after an error).  out->path stays valid (for the
+ * message that follows); gt_output_name still names it. */
 void gt_output_abort(gt_output *out);
+/* The output's name for messages: its path, or "(stdout)". */
+const char *gt_output_name(const gt_output *out);
+/* After a library error rc writing the output: abort it and exit, quietly
+ * with 0 when the reader of a pipe went away (GF_EPIPE), else with 1 and
+ * "PROG: NAME: what[: why]". */
+_Noreturn void gt_output_fail(gt_output *out, int rc);
 /* A text output (a table, a dump): gt_output_open with binary 0, as a FILE.
  * gt_text_close flushes with a check and moves a file into place (exits 1 on
  * failure, after removing the temporary file). */
@@ -106,6 +123,33 @@ void gt_text_close(FILE *f, gt_output *out);
 /* Close stdout with a check, so a full disk is never silent (call at exit of
  * text-writing tools). */
 void gt_close_stdout(void);
+
+/* ---- One writer per file (gt_lock.c) ----
+ * Lock fd's file for this open file alone (flock LOCK_EX | LOCK_NB; the lock
+ * goes with the last descriptor on it, so also with a killed process).
+ * 0, or -1 with errno (EWOULDBLOCK when another holds it, *holder then its
+ * process id, or 0 when the system does not say). */
+int gt_lock_try(int fd, long *holder);
+/* "PROG: PATH: in use: process N is writing it ..." and exit 1. */
+_Noreturn void gt_lock_die(const char *path, long holder);
+/* Lock fd (a regular file; devices and fifos are left alone) or exit 1 with
+ * that message.  Take it before changing anything in the file. */
+void gt_lock_or_die(int fd, const char *path);
+
+/* A checkpoint file replaced by rename at every write, and its NAME.tmp,
+ * held by one run: at every moment one of them exists and is locked.
+ * gt_ckpt_lock at start, before writing anything (exits 1 when another run
+ * holds them); gt_ckpt_open_tmp for each write (a descriptor on NAME.tmp,
+ * locked and empty); after rename(NAME.tmp, NAME), gt_ckpt_placed with that
+ * descriptor, which then keeps the lock (do not close it). */
+typedef struct {
+    char *path, *tmp;
+    int fd;          /* holds the lock: the inode at path, or the placeholder at tmp */
+    int placeholder; /* fd is an unused NAME.tmp made at start (removed at exit) */
+} gt_ckpt;
+void gt_ckpt_lock(gt_ckpt *k, const char *path);
+int gt_ckpt_open_tmp(gt_ckpt *k);
+void gt_ckpt_placed(gt_ckpt *k, int fd);
 
 /* Open a reader over argv-style inputs (none means stdin); exits 1 on error. */
 gf_reader *gt_open_inputs(char **paths, int npaths);

@@ -83,22 +83,16 @@ static gf_writer *open_writer(gt_output *out, const gf_scene *scene, int argc, c
     gf_scene *s = gf_scene_dup(scene);
     if (!s || gf_scene_add_history(s, "gframe", GT_VERSION, argc, argv)) gt_die("out of memory");
     gf_writer *w;
-    int rc = gf_writer_open(&w, out->fd, out->path ? out->path : "(stdout)", s, wo);
+    int rc = gf_writer_open(&w, out->fd, gt_output_name(out), s, wo);
     gf_scene_free(s);
-    if (rc) {
-        gt_output_abort(out);
-        gt_die("%s: %s", out->path ? out->path : "(stdout)", gf_strerror(rc));
-    }
+    if (rc) gt_output_fail(out, rc);
     return w;
 }
 
 static void writer_failed(gf_writer *w, gt_output *out, int rc)
 {
     if (w) gf_writer_abandon(w);
-    gt_output_abort(out);
-    if (rc == GF_EPIPE) exit(GT_EXIT_OK); /* our reader stopped early: end quietly */
-    gt_die("%s: %s%s%s", out->path ? out->path : "(stdout)", gf_strerror(rc), rc == GF_ESYS ? ": " : "",
-           rc == GF_ESYS ? strerror(errno) : "");
+    gt_output_fail(out, rc);
 }
 
 static void finish_writer(gf_writer *w, gt_output *out)
@@ -502,7 +496,7 @@ static int run_pack(gt_opts *o, int argc, char **argv)
     gt_output out;
     gt_output_open(&out, gt_str(o, "output"), 1);
     gf_writer *w;
-    int rc = gf_writer_open(&w, out.fd, "out", scene, &wo);
+    int rc = gf_writer_open(&w, out.fd, gt_output_name(&out), scene, &wo);
     if (rc) writer_failed(NULL, &out, rc);
     if (nsub && (rc = gf_writer_put_substrate(w, (uint32_t)nsub, sub))) writer_failed(w, &out, rc);
     pack_frame pf = {0};

@@ -100,6 +100,7 @@ typedef struct {
     const char *output, *checkpoint;
     gf_writer *w;
     int out_fd;
+    gt_ckpt ckl;              /* one writer per checkpoint: its lock */
     gt_output out;            /* stdout case */
     double wall0;
     uint64_t step0;
@@ -581,7 +582,7 @@ static int write_checkpoint(run *r)
     uint64_t bytes = 0;
     uint32_t crc = 0;
     int flushed = gf_writer_flush(r->w), rc;
-    if (flushed && flushed != GF_EPIPE) gt_die("%s: %s", r->output, gf_strerror(flushed));
+    if (flushed && flushed != GF_EPIPE) gt_die("%s: %s", r->output, why(flushed));
     /* the output bytes the checkpoint vouches for must be on disk first */
     if (r->out_fd != 1 && fsync(r->out_fd) && errno != EINVAL) gt_die("%s: %s", r->output, strerror(errno));
     gf_writer_position(r->w, &bytes, &crc);
@@ -628,8 +629,7 @@ static int write_checkpoint(run *r)
     if (!tmp || !prev) gt_die("out of memory");
     snprintf(tmp, len, "%s.tmp", r->checkpoint);
     snprintf(prev, len, "%s.prev", r->checkpoint);
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd < 0) gt_die("cannot write checkpoint %s: %s", tmp, strerror(errno));
+    int fd = gt_ckpt_open_tmp(&r->ckl); /* locked: no second run writes it */
     gf_write_opts co;
     gf_write_opts_default(&co);
     co.write_index = 0;
@@ -641,11 +641,12 @@ static int write_checkpoint(run *r)
     if (!rc) rc = gf_writer_close(cw);
     else gf_writer_abandon(cw);
     if (rc) gt_die("cannot write checkpoint %s: %s", tmp, why(rc));
-    if (fsync(fd) || close(fd)) gt_die("cannot write checkpoint %s: %s", tmp, strerror(errno));
+    if (fsync(fd)) gt_die("cannot write checkpoint %s: %s", tmp, strerror(errno));
     /* keep the previous checkpoint until the new one is in place */
     unlink(prev);
     if (link(r->checkpoint, prev) && errno != ENOENT) gt_warn("cannot keep %s: %s", prev, strerror(errno));
     if (rename(tmp, r->checkpoint)) gt_die("cannot move checkpoint into place as %s: %s", r->checkpoint, strerror(errno));
+    gt_ckpt_placed(&r->ckl, fd); /* fd keeps the checkpoint locked while the run lives */
     free(tmp);
     free(prev);
     free(state);
@@ -743,23 +744,32 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
     if (!s || gf_scene_add_history(s, "gransim", GT_VERSION, argc, argv)) gt_die("out of memory");
     const char *path = r->output;
     int rc;
+    /* one writer per file: the checkpoint, then the output, are locked
+     * before either is changed, so a second run stops here touching nothing */
+    if (r->checkpoint) gt_ckpt_lock(&r->ckl, r->checkpoint);
     if (!strcmp(path, "-")) {
         if (ck && !strcmp(ck->output, "-"))
             gt_usage("the checkpointed run wrote to standard output, which cannot be continued: give -o FILE");
         gt_output_open(&r->out, NULL, 1);
         r->out_fd = 1;
+        r->output = "(stdout)"; /* its name in messages */
         rc = gf_writer_open(&r->w, 1, "(stdout)", s, &r->wo);
     } else if (ck && same_file(path, ck->output)) {
         /* continue the same file: cut back to what the checkpoint saw */
         r->out_fd = open(path, O_RDWR);
         if (r->out_fd < 0) gt_die("%s: %s", path, strerror(errno));
+        gt_lock_or_die(r->out_fd, path);
         rc = gf_writer_resume(&r->w, r->out_fd, path, &r->wo, ck->meta[M_BYTES], (uint32_t)ck->meta[M_CRC]);
         if (rc == GF_ECRC || rc == GF_ETRUNC)
             gt_die("%s: does not hold the %llu bytes the checkpoint vouches for (%s): resume into a new file with -o",
                    path, (unsigned long long)ck->meta[M_BYTES], gf_strerror(rc));
     } else {
-        r->out_fd = open(path, O_RDWR | O_CREAT | O_TRUNC, 0666);
+        r->out_fd = open(path, O_RDWR | O_CREAT, 0666); /* emptied once locked */
         if (r->out_fd < 0) gt_die("%s: %s", path, strerror(errno));
+        gt_lock_or_die(r->out_fd, path);
+        struct stat st;
+        if (!fstat(r->out_fd, &st) && S_ISREG(st.st_mode) && ftruncate(r->out_fd, 0))
+            gt_die("%s: %s", path, strerror(errno));
         rc = gf_writer_open(&r->w, r->out_fd, path, s, &r->wo);
         if (!rc && r->sim.s.nsub) rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub);
         /* a continuation in a new file: its frames go on from the checkpoint */

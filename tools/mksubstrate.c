@@ -341,19 +341,13 @@ static void write_stream(gt_output *out, const gf_scene *scene, uint32_t n, cons
     gf_write_opts wo;
     gf_write_opts_default(&wo);
     gf_writer *w;
-    const char *name = out->path ? out->path : "(stdout)";
-    int rc = gf_writer_open(&w, out->fd, name, scene, &wo);
+    int rc = gf_writer_open(&w, out->fd, gt_output_name(out), scene, &wo);
     if (!rc) {
         rc = gf_writer_put_substrate(w, n, xy);
         if (rc) gf_writer_abandon(w);
         else rc = gf_writer_close(w);
     }
-    if (rc) {
-        gt_output_abort(out);
-        if (rc == GF_EPIPE) exit(GT_EXIT_OK); /* our reader stopped early: end quietly */
-        gt_die("%s: %s%s%s", name, gf_strerror(rc), rc == GF_ESYS ? ": " : "",
-               rc == GF_ESYS ? strerror(errno) : "");
-    }
+    if (rc) gt_output_fail(out, rc);
     gt_output_commit(out);
 }
 
