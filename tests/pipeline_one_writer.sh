@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# pipeline_one_writer.sh -- two copies of one job line of the sweep (make
+# -C pipelines jobs) at once, as a job started twice or a Slurm job requeued
+# while the first copy runs: the second copy must fail cleanly, and the
+# first must still give the trajectory of a run left alone (issue 19).  TAP.
+#
+# A smoke run takes milliseconds, so the job line is given a GRANSIM that
+# runs the real one and holds it stopped (SIGSTOP) for two seconds a moment
+# after it starts: the first copy is then certainly live, holding its locks,
+# while the second copy starts.
+#
+# What gransim can do it does (the second gransim is refused at once,
+# touching nothing).  But pipelines/run.sh, when its resume is refused (exit
+# 1), starts the run afresh and its fresh() first removes the checkpoint and
+# the output of the live run ("rm -f $ck $ck.prev $ck.tmp $tmp"); locks do
+# not stop rm.  That part is a TODO for run.sh, shown here with the fix it
+# needs (one copy of a run at a time: flock -n on OUT.key) applied to a
+# copy of it.
+. "$(dirname "$0")/tap.bash"
+TOP=$(cd "$(dirname "$0")/.." && pwd)
+tap_bin
+tap_need "$BIN/gransim" "$BIN/gframe" "$BIN/mksubstrate"
+tap_tmp pipeline_one_writer
+
+cat >slow-gransim <<EOF
+#!/bin/sh
+"$BIN/gransim" "\$@" &
+pid=\$!
+sleep 0.3
+kill -STOP \$pid 2>/dev/null && sleep 2 && kill -CONT \$pid
+wait \$pid
+EOF
+chmod +x slow-gransim
+frames() { "$BIN/gframe" dump "$1" 2>/dev/null | grep -v '^#' | md5sum | cut -c1-32; }
+
+# job_line OUT RUNSH: the first job line of the smoke preset into OUT, with
+# the slow gransim and the run.sh given
+job_line() {
+    make -s -C "$TOP/pipelines" PRESET=smoke BIN="$BIN" GRANSIM="$tmp/slow-gransim" OUT="$1" \
+        CHECKPOINT_EVERY=0.01 jobs 2>/dev/null | head -n 1 | sed "s|sh run.sh|sh $2|"
+}
+
+# twice OUT RUNSH: the job line started, then a second copy while it is stopped
+twice() {
+    local line
+    line=$(job_line "$1" "$2")
+    (cd "$TOP/pipelines" && sh -c "$line") >first.out 2>first.err &
+    first=$!
+    sleep 1
+    ino=$(stat -c %i "$1"/runs/*.gfr.tmp 2>/dev/null)
+    (cd "$TOP/pipelines" && sh -c "$line") >second.out 2>second.err
+    second=$?
+    wait $first
+    first=$?
+    run=$(ls "$1"/runs/*.gfr 2>/dev/null | head -n 1)
+    # unharmed: the file the first copy was writing is the trajectory, and
+    # the second copy started no run of its own
+    unharmed=1
+    [ -n "$ino" ] && [ -n "$run" ] && [ "$(stat -c %i "$run")" = "$ino" ] && ! grep -q 'starting it again' second.err &&
+        unharmed=0
+}
+
+# the reference: the same job line, alone
+line=$(job_line "$tmp/ref" "$TOP/pipelines/run.sh")
+(cd "$TOP/pipelines" && sh -c "$line") >ref.log 2>&1
+ref=$(frames "$(ls "$tmp"/ref/runs/*.gfr | head -n 1)")
+[ -n "$ref" ] && [ "$ref" != "$(echo | md5sum | cut -c1-32)" ]
+ok $? "the job line alone gives a trajectory"
+
+twice "$tmp/cur" "$TOP/pipelines/run.sh"
+note "pipelines/run.sh: first copy exit $first, second exit $second"
+sed 's/^/# second: /' second.err
+grep -q 'in use: process [0-9]* is writing it' second.err
+ok $? "the second copy's gransim is refused: the run's files are in use"
+[ $second -ne 0 ] && [ $first -eq 0 ] && [ $unharmed -eq 0 ] && [ "$(frames "$run")" = "$ref" ]
+todo $? "the second copy fails and the first gives the trajectory of a run left alone" \
+    "run.sh's fresh() removes the live run's files when its resume is refused (needs flock -n on OUT.key)"
+
+# run.sh with one copy of a run at a time (what it needs), on a copy of it
+sed 's|^want=.*|&\
+exec 9>>"$key" \&\& flock -n 9 \|\| { echo "run.sh: $out: another copy of this run is going on" >\&2; exit 1; }|' \
+    "$TOP/pipelines/run.sh" >"$tmp/run-locked.sh"
+if command -v flock >/dev/null && grep -q 'flock -n 9' "$tmp/run-locked.sh"; then
+    twice "$tmp/fix" "$tmp/run-locked.sh"
+    [ $second -ne 0 ] && [ $first -eq 0 ] && [ $unharmed -eq 0 ] && [ "$(frames "$run")" = "$ref" ] &&
+        [ -z "$(find "$tmp/fix" -name '*.tmp' -o -name '*.ckpt*')" ]
+    ok $? "with that lock in run.sh the second copy fails (exit $second) and the first gives the reference trajectory (exit $first)"
+    [ $first -ne 0 ] && diag first.err
+else
+    skip "flock(1) (util-linux) is not installed"
+fi
+
+finish
