@@ -24,21 +24,78 @@ void gt_window_init(gt_window *w, const gt_opts *o)
     if (w->from > w->to) gt_usage("--from %g is after --to %g", w->from, w->to);
 }
 
+/* How frames are named, from the stream's scene.  gransim (scene keys dt,
+ * transient, every) writes frame k at step llround(transient/dt) + k
+ * llround(every/dt): a whole number of steps apart, so exactly equally
+ * spaced, but its stored time drifts from the time asked for, transient +
+ * k every, by up to k dt/2 (0.14 ms at the 400th frame of --every 0.01 at
+ * the paper's dt).  Its named time is transient + k every, and a bound
+ * takes a frame whose named time is within half a step of it.  Without
+ * those keys the named time is the stored one, within 1e-9 relative (the
+ * rounding of printed decimals); with dt alone, within half of dt. */
+static void naming_init(gt_window *w, const gf_scene *sc)
+{
+    double dt, tr, ev;
+    w->named = 0;
+    w->half_step = 0;
+    if (gf_scene_get_double(sc, "dt", &dt) != GF_OK || !(dt > 0) || !isfinite(dt)) return;
+    w->half_step = dt / 2;
+    if (gf_scene_get_double(sc, "transient", &tr) != GF_OK || gf_scene_get_double(sc, "every", &ev) != GF_OK ||
+        !(tr >= 0) || !(ev >= dt * (1 - 1e-9)) || tr / dt > 9e15 || ev / dt > 9e15)
+        return;
+    w->named = 1;
+    w->transient = tr;
+    w->interval = ev;
+    w->first_step = (uint64_t)llround(tr / dt);
+    w->every_steps = (uint64_t)llround(ev / dt);
+    if (w->every_steps == 0) w->named = 0;
+    /* how far a stored time may lie from its named one, per frame */
+    w->drift = fabs((double)w->every_steps * dt - ev);
+}
+
+/* The time frame f is known by (its named time). */
+static double named_time(const gt_window *w, const gf_frame *f)
+{
+    if (!w->named || f->step < w->first_step) return f->time;
+    uint64_t d = f->step - w->first_step;
+    if (d % w->every_steps) return f->time; /* not one of the run's frames: its own time */
+    return w->transient + (double)(d / w->every_steps) * w->interval;
+}
+
+static double slack(const gt_window *w, double t) { return fmax(w->half_step, 1e-9 * fmax(1, fabs(t))); }
+
 int gt_window_next(gf_reader *r, gt_window *w, gf_frame *f)
 {
-    if (w->seen == 0 && w->have_from) {
-        int rc = gf_reader_seek_time(r, w->from);
-        if (rc) return rc;
+    if (!w->started) {
+        w->started = 1;
+        naming_init(w, gf_reader_scene(r));
+        if (w->have_from) {
+            /* stored times may lie before the named ones: seek early enough
+             * for the first frame named --from, then select by name */
+            double early = slack(w, w->from);
+            if (w->named) early += w->drift * (fmax(0, (w->from - w->transient) / w->interval) + 1);
+            int rc = gf_reader_seek_time(r, w->from - early);
+            if (rc) return rc;
+        }
     }
     for (;;) {
         int rc = gf_reader_next_frame(r, f);
         if (rc) return rc;
-        double slack = 1e-9 * fmax(1, fabs(w->to));
-        if (f->time > w->to + slack) {
+        double t = named_time(w, f);
+        if (t < w->from - slack(w, w->from)) continue;
+        if (t > w->to + slack(w, w->to)) {
+            /* past the window: read on without decoding, so that damage
+             * further on is still reported, but as a warning only: the
+             * frames of the window are whole */
             gf_reader_want(r, 0);
             gf_frame g;
             while ((rc = gf_reader_next_frame(r, &g)) == GF_OK) {}
-            return rc;
+            if (rc != GF_END) {
+                gt_warn_reader(r, rc);
+                gt_warn("warning: the damage lies after the window (a frame after --to %g s was read whole before "
+                        "it): the frames used are intact", w->to);
+            }
+            return GF_END;
         }
         if (w->seen++ % w->every == 0) return GF_OK;
     }

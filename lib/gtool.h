@@ -164,11 +164,23 @@ typedef struct {
     long every;
     int have_from, have_to;
     long seen;
+    /* how frames are named (from the stream's scene at the first call) */
+    int started, named;
+    double half_step, transient, interval, drift;
+    uint64_t first_step, every_steps;
 } gt_window;
 void gt_window_init(gt_window *w, const gt_opts *o);
 /* Next frame in the window: GF_OK, GF_END, or a reader error.  The first call
- * seeks to --from (by the index on a seekable file).  Frames after --to are
- * read on without decoding, so damage in them is still reported. */
+ * seeks to --from (by the index on a seekable file).
+ * A bound takes the frames it names: within half a time step (the scene's
+ * dt) of it, by the time the run asked for (gransim's transient + k every,
+ * from which a frame's stored time drifts by up to k dt/2, frames lying a
+ * whole number of steps apart); without dt in the scene, by the stored time
+ * within 1e-9 relative.
+ * Damage: an error before the first frame after --to is returned (the
+ * window may have lost frames); frames after that one are read on without
+ * decoding, and damage in them is only warned of (two lines on stderr),
+ * GF_END returned: the window's frames are whole. */
 int gt_window_next(gf_reader *r, gt_window *w, gf_frame *f);
 
 /* Realisations: without --ensemble every input is one trajectory (files in
