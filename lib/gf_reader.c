@@ -70,6 +70,8 @@ struct gf_reader {
     double prev_file_last_time;
     int prev_file_has_time;
 
+    int gap;                /* records were skipped (gf_reader_resync): frames
+                               delta-coded against lost ones are skipped too */
     int held;               /* a record read ahead at open, not yet handled */
     uint32_t held_type;
     uint32_t held_crc_before;
@@ -413,6 +415,18 @@ const char *gf_reader_detail(const gf_reader *r) { return r->detail; }
 
 void gf_reader_get_stats(const gf_reader *r, gf_reader_stats *s) { *s = r->stats; }
 
+/* After a resync, a frame delta-coded against a frame lost in the damage
+ * cannot be decoded: it is counted and skipped (GF_SKIP, not an error). */
+#define GF_SKIP 2
+static int skip_frame(gf_reader *r, double time)
+{
+    if (!r->stats.skipped_frames) r->stats.skipped_t0 = time;
+    r->stats.skipped_frames++;
+    r->stats.skipped_t1 = time;
+    for (int k = 0; k < GF_NFIELDS; k++) r->has_prev[k] = 0;
+    return GF_SKIP;
+}
+
 /* Decode the frame in r->payload into r->data; fill f. */
 static int parse_frame(gf_reader *r, gf_frame *f)
 {
@@ -459,8 +473,10 @@ static int parse_frame(gf_reader *r, gf_frame *f)
         r->stats.encoding[field] = (int)enc;
         r->stats.quantum[field] = quantum;
         if (r->want & GF_FIELD_BIT(field)) {
-            if (delta && (!r->has_prev[field] || r->prev_quantum[field] != quantum))
+            if (delta && (!r->has_prev[field] || r->prev_quantum[field] != quantum)) {
+                if (r->gap) return skip_frame(r, time);
                 return set_err(r, GF_EFORMAT, "delta-coded block without the frame it refers to", NULL);
+            }
             if (gf_i_buf_reserve(&r->body, raw)) return set_err(r, GF_ENOMEM, NULL, NULL);
             /* allocate the field arrays at the first frame: n is now trusted
              * (the block sizes matched it and the data inflated) */
@@ -596,7 +612,11 @@ int gf_reader_next_frame(gf_reader *r, gf_frame *f)
         uint32_t type;
         int rc = next_record(r, &type, 1);
         if (rc) return rc;
-        if (type == GF_REC_FRAME) return parse_frame(r, f);
+        if (type == GF_REC_FRAME) {
+            rc = parse_frame(r, f);
+            if (rc == GF_SKIP) continue;
+            return rc;
+        }
         if (type == GF_REC_INDEX) r->stats.has_index = 1;
         /* end of a file: loop to the next, or GF_END */
     }
@@ -605,7 +625,9 @@ int gf_reader_next_frame(gf_reader *r, gf_frame *f)
 int gf_reader_next_raw(gf_reader *r, uint32_t *type, const void **payload, uint64_t *len)
 {
     r->pending = 0;
-    int rc = next_record(r, type, 0);
+    int rc;
+again:
+    rc = next_record(r, type, 0);
     if (rc == GF_END) return rc;
     if (rc) return rc;
     if (*type == GF_REC_END) {
@@ -616,6 +638,7 @@ int gf_reader_next_raw(gf_reader *r, uint32_t *type, const void **payload, uint6
     if (*type == GF_REC_FRAME) {
         gf_frame f;
         rc = parse_frame(r, &f);
+        if (rc == GF_SKIP) goto again;
         if (rc) return rc;
     }
     *payload = r->payload.data;
@@ -667,6 +690,83 @@ int gf_reader_checkpoint(gf_reader *r, const void *payload, uint64_t len, double
     *time = gf_i_getf64(p);
     *step = gf_i_get64(p + 8);
     *nitems = cnt;
+    return GF_OK;
+}
+
+/* ---- Resynchronising after damage --------------------------------------- */
+
+/* Does a record whose 24-byte header is h start at off, in a file of size
+ * bytes: header CRC, a known type, a length within the file, and the payload
+ * CRC?  Reads the payload into r->payload. */
+static int intact_record_at(gf_reader *r, const unsigned char *h, uint64_t off, uint64_t size)
+{
+    uint32_t type, crc;
+    uint64_t len;
+    if (gf_i_rechdr_get(h, &type, &len, &crc) || !gf_i_known_type(type) || type == GF_REC_SCENE) return 0;
+    if (len > size - off - GF_RECHDR_LEN) return 0;
+    if (gf_i_buf_reserve(&r->payload, len) || fseeko(r->fp, (off_t)(off + GF_RECHDR_LEN), SEEK_SET) ||
+        fread(r->payload.data, 1, len, r->fp) != len)
+        return 0;
+    return gf_i_crc(0, r->payload.data, len) == crc;
+}
+
+int gf_reader_resync(gf_reader *r, uint64_t *from, uint64_t *to)
+{
+    if (!r->err) return GF_ESTATE;
+    int e = r->err;
+    if (e != GF_ECRC && e != GF_ETRUNC && e != GF_EFORMAT && e != GF_ELIMIT && e != GF_EZLIB) return e;
+    if (!r->seekable || r->err_name != r->name) return GF_ENOTSEEK;
+    struct stat st;
+    if (fstat(fileno(r->fp), &st)) return set_err(r, GF_ESYS, NULL, NULL);
+    uint64_t size = (uint64_t)st.st_size, start = r->err_offset, found = size;
+    if (start < GF_HEADER_LEN) return e; /* the stream header itself */
+    /* The damaged record's own header, when intact, says where the next
+     * one starts; otherwise scan byte by byte, in chunks. */
+    unsigned char h[GF_RECHDR_LEN];
+    uint32_t type, crc;
+    uint64_t len;
+    if (start + GF_RECHDR_LEN <= size && !fseeko(r->fp, (off_t)start, SEEK_SET) &&
+        fread(h, 1, sizeof h, r->fp) == sizeof h && !gf_i_rechdr_get(h, &type, &len, &crc) && gf_i_known_type(type) &&
+        len <= size - start - GF_RECHDR_LEN) {
+        uint64_t next = start + GF_RECHDR_LEN + len;
+        if (next + GF_RECHDR_LEN <= size && !fseeko(r->fp, (off_t)next, SEEK_SET) &&
+            fread(h, 1, sizeof h, r->fp) == sizeof h && intact_record_at(r, h, next, size))
+            found = next;
+    }
+    enum { CHUNK = 1 << 20 };
+    unsigned char *buf = found == size ? malloc(CHUNK + GF_RECHDR_LEN) : NULL;
+    if (found == size && !buf) return set_err(r, GF_ENOMEM, NULL, NULL);
+    for (uint64_t base = start + 1; found == size && base + GF_RECHDR_LEN <= size; base += CHUNK) {
+        size_t want = (size_t)(size - base < CHUNK + GF_RECHDR_LEN ? size - base : CHUNK + GF_RECHDR_LEN);
+        if (fseeko(r->fp, (off_t)base, SEEK_SET) || fread(buf, 1, want, r->fp) != want) break;
+        for (size_t i = 0; i + GF_RECHDR_LEN <= want && i < CHUNK; i++) {
+            if (!gf_i_known_type(gf_i_get32(buf + i))) continue; /* cheap test first */
+            if (intact_record_at(r, buf + i, base + i, size)) {
+                found = base + i;
+                break;
+            }
+        }
+    }
+    free(buf);
+    *from = start;
+    *to = found;
+    r->err = 0;
+    r->detail[0] = 0;
+    r->held = 0;
+    r->pending = 0;
+    r->crc_valid = 0; /* bytes were skipped: the end record's checksum cannot be checked */
+    r->gap = 1;
+    for (int k = 0; k < GF_NFIELDS; k++) r->has_prev[k] = 0;
+    r->stats.resyncs++;
+    r->stats.lost_bytes += found - start;
+    if (found >= size) {
+        r->file_ended = 1; /* nothing intact after the damage */
+        r->offset = size;
+        return GF_END;
+    }
+    if (fseeko(r->fp, (off_t)found, SEEK_SET)) return set_err(r, GF_ESYS, NULL, NULL);
+    r->offset = found;
+    r->rec_offset = found;
     return GF_OK;
 }
 

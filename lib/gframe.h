@@ -262,6 +262,19 @@ int gf_reader_seek_time(gf_reader *r, double t);
  * payload and length, undecoded (payload belongs to the reader).  GF_END after
  * the end record.  A checkpoint's items are decoded by gf_checkpoint_items. */
 int gf_reader_next_raw(gf_reader *r, uint32_t *type, const void **payload, uint64_t *len);
+/* After a damage error (GF_ECRC, GF_ETRUNC, GF_EFORMAT, GF_ELIMIT, GF_EZLIB)
+ * in a regular file: clear it and go on at the next intact record, the first
+ * offset after the damaged record's start where a record header with a good
+ * CRC, a known type and a length within the file begins and whose payload
+ * has its CRC (when the damaged record's own header is intact, the record
+ * right after it is tried first).  [*from, *to) gets the bytes skipped.
+ * GF_OK, reading then goes on there; GF_END when nothing intact follows (the
+ * bytes to the end of the file are lost); GF_ENOTSEEK on a pipe; GF_ESTATE
+ * without an error; any other error as it was.  Afterwards the end record's
+ * checksum and counts are not checked (bytes are missing), and frames
+ * delta-coded against a frame that was lost are skipped, not returned, until
+ * each field's chain restarts at a key frame (counted in the stats). */
+int gf_reader_resync(gf_reader *r, uint64_t *from, uint64_t *to);
 /* Decode a checkpoint payload: time, step and up to max items (pointers into a
  * buffer owned by the reader, valid until its next call).  *nitems gets the
  * count. */
@@ -287,6 +300,12 @@ typedef struct {
     uint64_t end_frames;                     /* from the last end record */
     int has_end;                             /* current file's end record seen */
     int has_index;
+    /* after gf_reader_resync: damaged ranges skipped, their bytes, and the
+     * frames skipped because they were delta-coded against a lost frame
+     * (with the times of the first and last of them) */
+    uint64_t resyncs, lost_bytes;
+    uint64_t skipped_frames;
+    double skipped_t0, skipped_t1;
 } gf_reader_stats;
 void gf_reader_get_stats(const gf_reader *r, gf_reader_stats *s);
 

@@ -281,6 +281,73 @@ static void test_stale_index(void)
     free(ent), free(def), free(buf);
 }
 
+/* gf_reader_resync: every bit of one frame record flipped in turn, the
+ * reader must find every later record again: frames after it come back
+ * except the damaged one and the delta frames up to the next key frame
+ * (key_interval 4); the range skipped starts at the damaged record.  And
+ * its error paths: no error to recover from, a pipe. */
+static void test_resync(void)
+{
+    int frec = -1, seen = 0;
+    for (int i = 0; i < nrec; i++)
+        if (rec_type[i] == GF_REC_FRAME && ++seen == 6) frec = i; /* frame 5 (0-based), a delta frame */
+    if (!ok(frec > 0, "found the sixth frame record")) return;
+    int bad = 0, tried = 0;
+    unsigned char *buf = malloc(image_len);
+    for (uint64_t at = rec_start[frec]; at < rec_end[frec]; at += 7) {
+        memcpy(buf, image, image_len);
+        buf[at] ^= 0xff;
+        FILE *fp = fopen(path, "wb");
+        fwrite(buf, 1, image_len, fp);
+        fclose(fp);
+        const char *paths[] = {path};
+        gf_reader *r = NULL;
+        int rc = gf_reader_open(&r, paths, 1);
+        gf_frame f;
+        int frames = 0, resyncs = 0;
+        double got[NF];
+        uint64_t from = 0, to = 0;
+        while (rc == GF_OK || (rc != GF_END && resyncs < 3)) {
+            if (rc == GF_OK) rc = gf_reader_next_frame(r, &f);
+            if (rc == GF_OK) {
+                if (frames < NF) got[frames] = f.time;
+                frames++;
+            } else if (rc != GF_END) {
+                rc = gf_reader_resync(r, &from, &to);
+                resyncs++;
+            }
+        }
+        tried++;
+        /* frames 0-4 and, after the lost frame 5, the next key frame is 8
+         * (key_interval 4): 6 and 7 are unreadable, 8-11 come back */
+        int good = rc == GF_END && resyncs == 1 && frames == 9 && from == rec_start[frec] && to == rec_end[frec] &&
+                   fabs(got[5] - 0.8) < 1e-12;
+        gf_reader_stats st;
+        gf_reader_get_stats(r, &st);
+        good = good && st.skipped_frames == 2;
+        if (!good) {
+            if (bad++ < 3)
+                diag("flip at %llu: rc %d, %d resyncs, %d frames, skipped [%llu, %llu), %llu undecodable",
+                     (unsigned long long)at, rc, resyncs, frames, (unsigned long long)from, (unsigned long long)to,
+                     (unsigned long long)st.skipped_frames);
+        }
+        gf_reader_close(r);
+    }
+    free(buf);
+    ok(bad == 0, "resync after a flip anywhere in a frame record: the 9 readable frames back, the range that record (%d of %d)",
+       tried - bad, tried);
+
+    const char *paths[] = {path};
+    FILE *fp = fopen(path, "wb");
+    fwrite(image, 1, image_len, fp);
+    fclose(fp);
+    gf_reader *r = NULL;
+    gf_reader_open(&r, paths, 1);
+    uint64_t from, to;
+    ok(gf_reader_resync(r, &from, &to) == GF_ESTATE, "resync without an error: GF_ESTATE");
+    gf_reader_close(r);
+}
+
 int main(void)
 {
     make_image();
@@ -289,6 +356,7 @@ int main(void)
     test_bitflips();
     test_version();
     test_stale_index();
+    test_resync();
     test_absurd();
     unlink(path);
     return done();

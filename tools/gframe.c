@@ -614,16 +614,65 @@ static int run_xyz(gt_opts *o, int argc, char **argv)
 
 /* ---- recover ----------------------------------------------------------- */
 
+/* What recover kept, to say which frames it lost: the last kept frame before
+ * each gap and the first after it. */
+typedef struct {
+    int have;
+    double time;
+    uint64_t step;
+} kept_frame;
+
+static void frame_id(const void *pl, double *time, uint64_t *step)
+{
+    /* a frame payload starts with f64 time, u64 step, little-endian (gframe(5)) */
+    const unsigned char *p = pl;
+    uint64_t t = 0, s = 0;
+    for (int i = 7; i >= 0; i--) t = (t << 8) | p[i], s = (s << 8) | p[8 + i];
+    memcpy(time, &t, 8);
+    *step = s;
+}
+
+/* "after t = A s (step S) up to t = B s (step T): N frames" */
+static void report_lost(const char *name, const kept_frame *before, const kept_frame *after, uint64_t spacing,
+                        uint64_t declared_left, uint64_t skipped)
+{
+    char what[320] = "", more[160] = "";
+    if (skipped)
+        snprintf(more, sizeof more, ", %llu of them intact but delta-coded against lost ones (unreadable up to the "
+                 "next key frame)", (unsigned long long)skipped);
+    if (before->have && after->have && spacing && (after->step - before->step) % spacing == 0)
+        snprintf(what, sizeof what, ": %llu frame%s at the stream's spacing of %llu steps%s",
+                 (unsigned long long)((after->step - before->step) / spacing - 1),
+                 (after->step - before->step) / spacing == 2 ? "" : "s", (unsigned long long)spacing, more);
+    else if (!after->have && declared_left)
+        snprintf(what, sizeof what, ": %llu frame%s by the end record%s", (unsigned long long)declared_left,
+                 declared_left == 1 ? "" : "s", more);
+    else
+        snprintf(what, sizeof what, "%s", more);
+    if (before->have && after->have)
+        gt_warn("%s: frames lost: after t = %.9g s (step %llu) up to t = %.9g s (step %llu)%s", name, before->time,
+                (unsigned long long)before->step, after->time, (unsigned long long)after->step, what);
+    else if (after->have)
+        gt_warn("%s: frames lost: every frame before t = %.9g s (step %llu)%s", name, after->time,
+                (unsigned long long)after->step, what);
+    else if (before->have)
+        gt_warn("%s: frames lost: any after t = %.9g s (step %llu) to the end%s", name, before->time,
+                (unsigned long long)before->step, what);
+    else
+        gt_warn("%s: frames lost: all of them", name);
+}
+
 static int run_recover(gt_opts *o, int argc, char **argv)
 {
     if (o->nargs != 1) gt_usage("recover reads exactly one stream file");
     if (!gt_str(o, "output")) gt_usage("recover needs -o FILE for the good part");
+    const char *name = o->args[0];
     gf_reader *r = NULL;
-    const char *paths[] = {o->args[0]};
+    const char *paths[] = {name};
     int rc = gf_reader_open(&r, paths, 1);
     if (rc) {
         gt_warn_reader(r, rc);
-        gt_die("%s: nothing to recover: the damage is in the stream's header or scene", o->args[0]);
+        gt_die("%s: nothing to recover: the damage is in the stream's header, scene or substrate", name);
     }
     gf_write_opts wo;
     gf_write_opts_default(&wo);
@@ -635,21 +684,70 @@ static int run_recover(gt_opts *o, int argc, char **argv)
     if (ns && (rc = gf_writer_put_substrate(w, ns, xy))) writer_failed(w, &out, rc);
     uint32_t type;
     const void *pl;
-    uint64_t len, frames = 0, ckpts = 0;
-    while ((rc = gf_reader_next_raw(r, &type, &pl, &len)) == GF_OK) {
-        if (type != GF_REC_FRAME && type != GF_REC_CHECKPOINT) continue;
-        int wrc = gf_writer_put_raw(w, type, pl, len);
-        if (wrc) writer_failed(w, &out, wrc);
-        frames += type == GF_REC_FRAME;
-        ckpts += type == GF_REC_CHECKPOINT;
-    }
-    if (rc != GF_END) {
+    uint64_t len, frames = 0, ckpts = 0, spacing = 0, lost_bytes = 0, gaps = 0;
+    kept_frame last = {0}, before = {0};
+    int in_gap = 0, damaged = 0;
+    uint64_t skipped_before = 0;
+    for (;;) {
+        rc = gf_reader_next_raw(r, &type, &pl, &len);
+        if (rc == GF_OK) {
+            if (type != GF_REC_FRAME && type != GF_REC_CHECKPOINT) continue;
+            int wrc = gf_writer_put_raw(w, type, pl, len);
+            if (wrc) writer_failed(w, &out, wrc);
+            ckpts += type == GF_REC_CHECKPOINT;
+            if (type != GF_REC_FRAME) continue;
+            kept_frame k = {1, 0, 0};
+            frame_id(pl, &k.time, &k.step);
+            if (in_gap) {
+                gf_reader_stats st;
+                gf_reader_get_stats(r, &st);
+                report_lost(name, &before, &k, spacing, 0, st.skipped_frames - skipped_before);
+                in_gap = 0;
+            } else if (last.have && k.step > last.step && !spacing) {
+                spacing = k.step - last.step;
+            }
+            last = k;
+            frames++;
+            continue;
+        }
+        if (rc == GF_END) break;
+        /* damage: say where, skip to the next intact record */
+        damaged = 1;
         gt_warn_reader(r, rc);
-        gt_warn("%s: kept %llu frames and %llu checkpoints before the damage", o->args[0],
-                (unsigned long long)frames, (unsigned long long)ckpts);
-    } else {
-        gt_warn("%s: no damage found; copied %llu frames", o->args[0], (unsigned long long)frames);
+        uint64_t from = 0, to = 0;
+        int src = gf_reader_resync(r, &from, &to);
+        if (src != GF_OK && src != GF_END) {
+            gt_warn_reader(r, src);
+            break;
+        }
+        if (to > from)
+            gt_warn("%s: lost bytes %llu to %llu (%llu bytes)%s", name, (unsigned long long)from,
+                    (unsigned long long)to, (unsigned long long)(to - from),
+                    src == GF_END ? ": nothing intact after them" : "; reading on at the next intact record");
+        lost_bytes += to - from;
+        gaps++;
+        if (!in_gap) {
+            gf_reader_stats st;
+            gf_reader_get_stats(r, &st);
+            before = last;
+            skipped_before = st.skipped_frames;
+        }
+        in_gap = 1;
+        if (src == GF_END) break;
     }
+    gf_reader_stats st;
+    gf_reader_get_stats(r, &st);
+    if (in_gap) {
+        kept_frame none = {0};
+        report_lost(name, &before, &none, spacing, st.has_end && st.end_frames > frames ? st.end_frames - frames : 0,
+                    st.skipped_frames - skipped_before);
+    }
+    if (damaged)
+        gt_warn("%s: kept %llu frames and %llu checkpoints; %llu damaged range%s (%llu bytes) skipped%s", name,
+                (unsigned long long)frames, (unsigned long long)ckpts, (unsigned long long)gaps, gaps == 1 ? "" : "s",
+                (unsigned long long)lost_bytes, st.has_end ? "" : "; the stream had no intact end record");
+    else
+        gt_warn("%s: no damage found; copied %llu frames", name, (unsigned long long)frames);
     finish_writer(w, &out);
     gf_reader_close(r);
     return 0;
@@ -664,7 +762,7 @@ static const struct sub subs[] = {
     {"dump", {"gframe dump", "[OPTION...] [FILE...]", "Print frames as text columns 't id x y z vx vy vz wx wy wz' (or the substrate) for awk and gnuplot.", dump_params, 0}, run_dump},
     {"pack", {"gframe pack", "[OPTION...] [TEXT]", "Make a stream from text in the format gframe dump prints: '# key = value' scene lines, a '# columns:' line, then one line per grain per frame.", pack_params, 0}, run_pack},
     {"xyz", {"gframe xyz", "[OPTION...] [FILE...]", "Write extended XYZ (OVITO, VMD): species G for grains, S for scatterers.", xyz_params, 0}, run_xyz},
-    {"recover", {"gframe recover", "-o OUT FILE", "Write every complete record before the damage in a damaged or truncated stream, with a proper index and end record.", recover_params, 0}, run_recover},
+    {"recover", {"gframe recover", "-o OUT FILE", "Write every intact record of a damaged or truncated stream, before and after the damage, with a proper index and end record, and say which bytes and frames were lost.", recover_params, 0}, run_recover},
 };
 
 static void main_help(FILE *f)
