@@ -101,6 +101,17 @@ int gt_window_next(gf_reader *r, gt_window *w, gf_frame *f)
     }
 }
 
+void gt_substrate_only(gf_reader *r, const char *name)
+{
+    gf_reader_stats st;
+    gf_reader_get_stats(r, &st);
+    uint32_t ns = gf_reader_substrate(r, NULL);
+    int is_stdin = !strcmp(name, "-") || !strcmp(name, "(stdin)");
+    if (ns && st.frames == 0 && !gf_scene_get(gf_reader_scene(r), "n"))
+        gt_die("%s: holds a substrate (%u scatterers) and no frames, as mksubstrate writes: give a trajectory "
+               "(gransim --substrate %s ... -o run.gfr)", is_stdin ? "(stdin)" : name, ns, is_stdin ? "FILE" : name);
+}
+
 gt_group *gt_groups(char **args, int nargs, int ensemble, int *ngroups)
 {
     static char dash[] = "-";

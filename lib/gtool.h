@@ -183,6 +183,11 @@ void gt_window_init(gt_window *w, const gt_opts *o);
  * GF_END returned: the window's frames are whole. */
 int gt_window_next(gf_reader *r, gt_window *w, gf_frame *f);
 
+/* A stream holding a substrate and no frames (mksubstrate's, given where a
+ * trajectory is wanted): exit 1 saying so.  Call where a tool finds no frame,
+ * or misses the scene keys of grains; returns when the stream is not one. */
+void gt_substrate_only(gf_reader *r, const char *name);
+
 /* Realisations: without --ensemble every input is one trajectory (files in
  * order); with it each argument is one realisation, and an argument may name
  * a file group "a.gfr,b.gfr" read as one trajectory.  Fills *groups with

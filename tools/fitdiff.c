@@ -66,6 +66,8 @@ typedef struct {
     gf_scene *scene;   /* "# scene:" and "# history:" lines, and the producer's command */
     char *producer;    /* "msd (granular 0.1.0)" */
     char *command;     /* the command line that made the table */
+    char *columns;     /* its "# columns:" line, names with units */
+    char *own_name;    /* name, when made here (a realisation of an ensemble table) */
 } table;
 
 static double cell(const table *t, size_t r, size_t c) { return t->v[r * t->cols + c]; }
@@ -95,6 +97,9 @@ static void header_line(table *t, const char *line)
         memcpy(key, kv, len);
         key[len] = 0;
         if (!gf_scene_get(t->scene, key)) gf_scene_set(t->scene, key, eq + 3);
+    } else if (!strncmp(line, "# columns: ", 11) && !t->columns) {
+        t->columns = strdup(line + 11);
+        if (!t->columns) gt_die("out of memory");
     } else if (!strncmp(line, "# command: ", 11)) {
         free(t->command);
         t->command = strdup(line + 11);
@@ -129,6 +134,9 @@ static void read_table(table *t, const char *path)
     long lineno = 0;
     while ((len = getline(&line, &cap, f)) >= 0) {
         lineno++;
+        if (lineno == 1 && len >= 4 && !memcmp(line, "\x89GFR", 4))
+            gt_die("%s: a frame stream, not an msd table: pipe it through msd first (msd %s | fitdiff)", t->name,
+                   is_stdin ? "FILE" : path);
         line[strcspn(line, "\r\n")] = 0;
         if (line[0] == '#') {
             header_line(t, line);
@@ -182,7 +190,55 @@ static void table_free(table *t)
     free(t->line);
     free(t->producer);
     free(t->command);
+    free(t->columns);
+    free(t->own_name);
     gf_scene_free(t->scene);
+}
+
+/* An msd --ensemble table carries each realisation's MSD and its error
+ * (columns msd_r0[cm^2] stderr_r0[cm^2] msd_r1[cm^2] ...): split it into
+ * one table per realisation, so that a pipe (msd --ensemble a b c | fitdiff)
+ * gives what one table per realisation gives, the error of D from their
+ * spread.  Returns the number of tables in *out (0: not such a table). */
+static int split_ensemble(const table *t, table **out)
+{
+    if (!t->columns) return 0;
+    char *copy = strdup(t->columns), *save = NULL;
+    if (!copy) gt_die("out of memory");
+    int c = 0, first = -1, K = 0;
+    for (char *tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save), c++) {
+        char want[64];
+        snprintf(want, sizeof want, "msd_r%d[cm^2]", K);
+        if (!strcmp(tok, want)) {
+            if (first < 0) first = c;
+            if (c != first + 2 * K) break;
+            K++;
+        }
+    }
+    free(copy);
+    if (K < 2 || (size_t)(first + 2 * K) > t->cols) return 0;
+    table *v = calloc((size_t)K, sizeof *v);
+    if (!v) gt_die("out of memory");
+    for (int k = 0; k < K; k++) {
+        v[k].rows = t->rows;
+        v[k].cols = 3;
+        v[k].v = malloc(t->rows * 3 * sizeof *v[k].v + 1);
+        v[k].line = malloc(t->rows * sizeof *v[k].line + 1);
+        v[k].scene = gf_scene_dup(t->scene);
+        size_t nl = strlen(t->name) + 32;
+        v[k].own_name = malloc(nl);
+        if (!v[k].v || !v[k].line || !v[k].scene || !v[k].own_name) gt_die("out of memory");
+        snprintf(v[k].own_name, nl, "%s realisation %d", t->name, k + 1);
+        v[k].name = v[k].own_name;
+        for (size_t r = 0; r < t->rows; r++) {
+            v[k].v[3 * r] = cell(t, r, 0);
+            v[k].v[3 * r + 1] = cell(t, r, (size_t)(first + 2 * k));
+            v[k].v[3 * r + 2] = cell(t, r, (size_t)(first + 2 * k + 1));
+            v[k].line[r] = t->line[r];
+        }
+    }
+    *out = v;
+    return K;
 }
 
 /* ---- fitting ---------------------------------------------------------------- */
@@ -245,6 +301,14 @@ int main(int argc, char **argv)
     for (int k = 0; k < R; k++) {
         read_table(&tb[k], o.nargs ? o.args[k] : "-");
         if (tb[k].cols < 2) gt_die("%s:%ld: one column: expected lag and MSD at least", tb[k].name, tb[k].line[0]);
+    }
+    table *parts = NULL;
+    int nparts = R == 1 && !pgpath ? split_ensemble(&tb[0], &parts) : 0;
+    if (nparts) {
+        table_free(&tb[0]);
+        free(tb);
+        tb = parts;
+        R = nparts;
     }
     /* the window, in rows of the first table */
     size_t r0 = 0, r1;

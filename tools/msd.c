@@ -375,6 +375,7 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
         for (uint32_t i = 0; i < n; i++) dst[2 * i] = src[3 * i], dst[2 * i + 1] = src[3 * i + 1];
     }
     if (rc != GF_END) gt_die_reader(r, rc);
+    if (sp.T == 0) gt_substrate_only(r, name);
     gf_reader_close(r);
     if (sp.T == 0) gt_die("%s: the window holds no frames", name);
     long T = sp.T;
@@ -531,6 +532,7 @@ static void run_stream(const config *c, const gt_group *g, const gt_opts *o, res
         stream_add(&s, (uint64_t)(sp.T - 1), cur);
     }
     if (rc != GF_END) gt_die_reader(r, rc);
+    if (sp.T == 0) gt_substrate_only(r, name);
     gf_reader_close(r);
     if (sp.T == 0) gt_die("%s: the window holds no frames", name);
     stream_flush(&s);
@@ -729,10 +731,23 @@ int main(int argc, char **argv)
     if (pg) write_per_grain(pg, &c, res, ng, &tb, argc, argv, groups, ng);
     gt_output out;
     FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
-    gt_table_header(fp, argc, argv, groups, ng, res[0].scene, "lag[s] msd[cm^2] stderr[cm^2] samples");
+    /* an ensemble keeps its realisations: each one's grain-averaged MSD and
+     * its error between grains, so that fitdiff reading this table alone
+     * (msd --ensemble a b c | fitdiff) gets the error of D from their spread,
+     * as from one table per realisation */
+    char *cols = xmalloc(64 + (size_t)(ensemble ? ng : 0) * 48), *cp = cols;
+    cp += sprintf(cp, "lag[s] msd[cm^2] stderr[cm^2] samples");
+    for (int k = 0; ensemble && k < ng; k++) cp += sprintf(cp, " msd_r%d[cm^2] stderr_r%d[cm^2]", k, k);
+    gt_table_header(fp, argc, argv, groups, ng, res[0].scene, cols);
+    free(cols);
     summary(fp, &c, res, ng, ensemble, &tb);
     for (long m = 0; m < tb.nlag; m++) {
-        fprintf(fp, "%.17g %.17g %.17g %.17g\n", (double)tb.lag[m] * tb.dt, tb.msd[m], tb.err[m], tb.samples[m]);
+        fprintf(fp, "%.17g %.17g %.17g %.17g", (double)tb.lag[m] * tb.dt, tb.msd[m], tb.err[m], tb.samples[m]);
+        for (int k = 0; ensemble && k < ng; k++) {
+            double N = res[k].n;
+            fprintf(fp, " %.17g %.17g", res[k].mean[m], res[k].n > 1 ? sqrt(res[k].m2[m] / (N - 1) / N) : NAN);
+        }
+        fputc('\n', fp);
         if (ferror(fp)) break;
     }
     gt_text_close(fp, &out);

@@ -416,6 +416,7 @@ static void read_realisation(const gt_group *gr, const gt_opts *o, geometry *g, 
     gf_reader *r = gt_open_inputs(gr->paths, gr->n);
     gf_reader_want(r, GF_FIELD_BIT(GF_POS));
     const gf_scene *sc = gf_reader_scene(r);
+    if (!gf_scene_get(sc, "sigma") && !gt_str(o, "sigma")) gt_substrate_only(r, name);
     double L = scene_value(sc, o, "L", name), sigma = scene_value(sc, o, "sigma", name);
     if (!*have_geom) {
         geometry_init(g, o, L, sigma);
@@ -447,6 +448,7 @@ static void read_realisation(const gt_group *gr, const gt_opts *o, geometry *g, 
         add_frame(b, &f, g, s, name);
     }
     if (rc != GF_END) gt_die_reader(r, rc);
+    if (b->frames == 0) gt_substrate_only(r, name);
     gf_reader_close(r);
     if (b->frames == 0) gt_die("%s: no frame in the window", name);
 }

@@ -179,6 +179,7 @@ static void read_velocities(const gt_opts *o, const gt_group *g, velocities *vel
         vel->frames++;
     }
     if (rc != GF_END) gt_die_reader(r, rc);
+    if (vel->frames == 0) gt_substrate_only(r, g->paths[0]);
     gf_reader_close(r);
     if (vel->frames == 0) {
         if (win.have_from || win.have_to) gt_die("%s: no frames in the window --from/--to", g->paths[0]);
