@@ -177,6 +177,9 @@ ok $? "cat --fields pos drops velocities and angular velocities (info fields: $f
 "$G" dump pos.gfr >pos.txt 2>dump.err && grep -qx '# columns: t id x y z' pos.txt &&
     awk 'NF != 5 { bad = 1 } END { exit bad || NR != '$((NF * NG))' }' <(numbers pos.txt)
 ok $? "dump of a positions-only stream prints what it holds: columns t id x y z"
+grep -qx '# units: t s, id none (grain number), x y z cm' pos.txt &&
+    "$G" dump f64.gfr | grep -qx '# units: t s, id none (grain number), x y z cm, vx vy vz cm/s, wx wy wz rad/s'
+ok $? "dump's units line names each column's unit"
 
 "$G" pack --encoding f64 <t.txt | "$G" cat --encoding f64 | "$G" dump >pipe.txt 2>pipe.err
 st=("${PIPESTATUS[@]}")

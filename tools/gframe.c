@@ -250,14 +250,16 @@ static void print_header(FILE *out, const gf_scene *s, const char *what)
 }
 
 static const char *const column_names[GF_NFIELDS] = {" x y z", " vx vy vz", " wx wy wz"};
-static const char *const column_units[GF_NFIELDS] = {" (cm)", " (cm/s)", " (rad/s)"};
+static const char *const column_units[GF_NFIELDS] = {", x y z cm", ", vx vy vz cm/s", ", wx wy wz rad/s"};
 
+/* The columns, then each column's unit ("# units: t s, id none, x y z cm"):
+ * pack reads the first line, people the second. */
 static void print_columns(FILE *out, unsigned fields)
 {
     fprintf(out, "# columns: t id");
     for (int k = 0; k < GF_NFIELDS; k++)
         if (fields & GF_FIELD_BIT(k)) fputs(column_names[k], out);
-    fprintf(out, "\n# units: t (s)");
+    fprintf(out, "\n# units: t s, id none (grain number)");
     for (int k = 0; k < GF_NFIELDS; k++)
         if (fields & GF_FIELD_BIT(k)) fputs(column_units[k], out);
     fputc('\n', out);
