@@ -15,11 +15,16 @@
 #   msd, every lag         --max-lag the whole window (the work MDAnalysis does);
 #   msd --stream           the multiple-tau mode;
 #   msd --direct           the O(T^2) check (half the window, and every lag);
-#   MDAnalysis             EinsteinMSD(msd_type='xy'), fft=False (fft=True needs
-#                          tidynamics, not in Debian; used when importable), on
-#                          the same trajectory as XYZ from gframe xyz --unwrapped:
-#                          once reading the XYZ, once on the trajectory already
-#                          in memory (the MSD alone).  One run each (slow).
+#   the fair baselines     an FFT MSD, the same O(T log T) algorithm as ours and as
+#                          MDAnalysis's EinsteinMSD with fft=True, measured in the
+#                          same run on the same positions held in memory: numpy's
+#                          FFT (Debian python3-numpy), and MDAnalysis fft=True when
+#                          tidynamics imports (it is not in Debian).  Their time
+#                          counts the MSD alone; ours counts reading and
+#                          decompressing the stream as well.  MDAnalysis's
+#                          fft=False is the O(T^2) sum of msd --direct: not a fair
+#                          baseline for the default, and not timed.
+#                          Debian's /usr/bin/python3, not a python3 first on PATH.
 set -u
 BIN=${1:-build/bin}
 case $BIN in /*) ;; *) BIN=$PWD/$BIN ;; esac
@@ -80,35 +85,65 @@ best "msd --direct" "$BIN/msd" --direct "$TRAJ"; ratio
 best "msd --direct, every lag" "$BIN/msd" --direct --max-lag 1e9 "$TRAJ"; ratio
 direct_all=$(cat "$D/last.us")
 
-PY=
-for p in /usr/bin/python3 python3; do
-    if "$p" -c 'import MDAnalysis.analysis.msd' 2>/dev/null; then PY=$p; break; fi
-done
-if [ -z "$PY" ]; then
-    echo "MDAnalysis: skipped (apt-get install python3-mdanalysis)"
+PY=/usr/bin/python3
+if ! "$PY" -c 'import numpy' 2>/dev/null; then
+    echo "numpy FFT baseline: skipped (apt-get install python3-numpy)"
     exit 0
 fi
-[ -s "$D/paper.xyz" ] || "$BIN/gframe" xyz --unwrapped -o "$D/paper.xyz" "$TRAJ"
-fft=False
-"$PY" -c 'import tidynamics' 2>/dev/null && fft=True
-PYTHONWARNINGS=ignore "$PY" - "$D/paper.xyz" "$fft" "$msd_all" "$direct_all" <<'PY'
+# the positions as msd sees them: unwrapped x y, frame after frame
+[ -s "$D/paper-xy.f64" ] || "$BIN/gframe" dump --fields pos "$TRAJ" |
+    awk '!/^#/ { print $3, $4 }' | "$PY" -c 'import sys, numpy as np; np.loadtxt(sys.stdin).tofile(sys.argv[1])' "$D/paper-xy.f64"
+"$BIN/msd" --max-lag 1e9 -o "$D/msd-all.txt" "$TRAJ" 2>/dev/null
+PYTHONWARNINGS=ignore "$PY" - "$D/paper-xy.f64" "$grains" "$msd_all" "$D/msd-all.txt" <<'PY'
 import contextlib, io, sys, time, warnings
+import numpy as np
 warnings.filterwarnings("ignore")
-with contextlib.redirect_stderr(io.StringIO()):  # its deprecation noise
-    import MDAnalysis as mda
-    from MDAnalysis.analysis.msd import EinsteinMSD
-path, fft = sys.argv[1], sys.argv[2] == "True"
-ours, direct = int(sys.argv[3]) / 1e6, int(sys.argv[4]) / 1e6
-t0 = time.time()
-u = mda.Universe(path, format="XYZ")
-EinsteinMSD(u, select="all", msd_type="xy", fft=fft).run()
-t1 = time.time()
-u = mda.Universe(path, format="XYZ", in_memory=True)
-t2 = time.time()
-EinsteinMSD(u, select="all", msd_type="xy", fft=fft).run()
-t3 = time.time()
-print("%-26s %9.3f s wall   (%.0f x msd, every lag)" % ("MDAnalysis fft=%s, XYZ" % fft, t1 - t0, (t1 - t0) / ours))
-print("%-26s %9.3f s wall   (%.0f x msd, every lag; reading not counted)" % ("MDAnalysis, in memory", t3 - t2, (t3 - t2) / ours))
-if not fft:
-    print("%-26s %9s          (%.0f x msd --direct, every lag: the same algorithm)" % ("", "", (t1 - t0) / direct))
+path, n, ours, table = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]) / 1e6, sys.argv[4]
+r = np.fromfile(path).reshape(-1, n, 2)
+T = r.shape[0]
+
+def msd_fft(r):
+    """Kneller-Calandrini, every lag 1..T-1, grain-averaged: S1 - 2 S2."""
+    T = r.shape[0]
+    r = r - r.mean(axis=0)  # as msd does: rounding scales with the path, not the box
+    m = 1 << (2 * T - 1).bit_length()
+    F = np.fft.rfft(r, n=m, axis=0)
+    S2 = np.fft.irfft((F * F.conj()).real, n=m, axis=0)[:T].sum(axis=2)
+    D = (r * r).sum(axis=2)
+    c = np.cumsum(D, axis=0)
+    lag = np.arange(T)
+    head = c[T - 1 - lag]                       # sum_{k <= T-1-m} D_k
+    tail = c[T - 1] - np.vstack([np.zeros((1, D.shape[1])), c[:-1]])[lag]  # sum_{k >= m} D_k
+    msd = (head + tail - 2 * S2) / (T - lag)[:, None]
+    return msd.mean(axis=1)[1:]
+
+best = None
+for _ in range(5):
+    t0 = time.perf_counter()
+    got = msd_fft(r)
+    t = time.perf_counter() - t0
+    best = t if best is None or t < best else best
+ref = np.loadtxt(table)[:, 1]
+k = min(len(ref), len(got))
+dev = np.max(np.abs(got[:k] - ref[:k]) / np.maximum(np.abs(ref[:k]), 1e-300))
+print("%-26s %9.3f s wall   (msd, every lag, with reading and decompressing the stream: %.2f x this; "
+      "largest relative difference of the MSDs %.1e)" % ("numpy FFT MSD, in memory", best, ours / best, dev))
+try:
+    with contextlib.redirect_stderr(io.StringIO()):
+        import tidynamics  # noqa: F401
+        import MDAnalysis as mda
+        from MDAnalysis.analysis.msd import EinsteinMSD
+        from MDAnalysis.coordinates.memory import MemoryReader
+except ImportError:
+    print("%-26s %9s          (needs tidynamics, not in Debian)" % ("MDAnalysis fft=True", "-"))
+else:
+    xyz = np.zeros((T, n, 3), dtype=np.float32)
+    xyz[:, :, :2] = r
+    u = mda.Universe.empty(n, trajectory=True)
+    u.load_new(xyz, format=MemoryReader)
+    t0 = time.perf_counter()
+    EinsteinMSD(u, select="all", msd_type="xy", fft=True).run()
+    t = time.perf_counter() - t0
+    print("%-26s %9.3f s wall   (msd, every lag, with reading: %.2f x this; positions in memory)" %
+          ("MDAnalysis fft=True", t, ours / t))
 PY

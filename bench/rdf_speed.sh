@@ -18,9 +18,12 @@
 #                   within rmax, a cell list cannot save much)
 #   rdf --rmax 5    a cell list
 #   rdf --method all --rmax 5   the all-pairs reference on the same bins
-# and InterRDF (MDAnalysis, /usr/bin/python3 with Debian python3-mdanalysis)
-# on the first 500 frames against rdf on the same frames (its 4001 take
-# over a minute): InterRDF.run() alone, without reading the text.
+# and, on the first 500 frames (InterRDF's 4001 take over a minute), side by
+# side in the same run with rdf on the same frames: InterRDF (MDAnalysis,
+# Debian python3-mdanalysis), .run() alone; and the plain baseline, a
+# numpy histogram of every pair's minimum-image distance, frame by frame
+# (the all-pairs work rdf does at rmax L/2), both on positions already in
+# memory (Debian's /usr/bin/python3, not a python3 first on PATH).
 #
 # POSIX sh, awk; GNU date %N for sub-second times.
 
@@ -76,7 +79,7 @@ pairs=$(awk -v n="$n" -v f="$frames" 'BEGIN { print n * (n - 1) / 2 * f }')
 echo "# all pairs at rmax L/2: $(awk -v t="$td" -v p="$pairs" 'BEGIN { printf "%.2f", t / p * 1e9 }') ns per pair (decoding included)"
 
 py=
-for p in python3 /usr/bin/python3; do
+for p in /usr/bin/python3; do
     if "$p" -c 'import MDAnalysis' 2>/dev/null; then py=$p; break; fi
 done
 if [ -z "$py" ]; then
@@ -107,9 +110,21 @@ u = mda.Universe.empty(n, trajectory=True)
 u.load_new(xyz, format=MemoryReader, dimensions=[L, L, 64 * L, 90, 90, 90])
 t0 = time.perf_counter()
 InterRDF(u.atoms, u.atoms, nbins=nbins, range=(0, rcut), exclusion_block=(1, 1)).run()
-print("%.3f" % (time.perf_counter() - t0))
+t_mda = time.perf_counter() - t0
+# numpy: every pair's minimum-image distance, histogrammed, frame by frame
+i, j = np.triu_indices(n, 1)
+t0 = time.perf_counter()
+h = np.zeros(nbins)
+for f in xy:
+    d = f[i] - f[j]
+    d -= L * np.rint(d / L)
+    h += np.histogram(np.hypot(d[:, 0], d[:, 1]), bins=nbins, range=(0, rcut))[0]
+t_np = time.perf_counter() - t0
+print("%.3f %.3f" % (t_mda, t_np))
 EOF
 )
 [ -n "$tm" ] || { echo "# MDAnalysis: failed"; exit 0; }
-echo "# first $f500 frames, rmax L/2, $nbins bins: rdf $tr s (reading the stream included),"
-echo "# MDAnalysis InterRDF.run() $tm s (positions already in memory): rdf is $(ratio "$tm" "$tr")x faster"
+set -- $tm
+echo "# first $f500 frames, rmax L/2, $nbins bins: rdf $tr s (reading the stream included);"
+echo "# positions already in memory: numpy all pairs $2 s (rdf $(ratio "$2" "$tr")x faster),"
+echo "# MDAnalysis InterRDF.run() $1 s (rdf $(ratio "$1" "$tr")x faster)"
