@@ -7,6 +7,7 @@ set -u
 BIN=${1:-build/bin}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+chmod 755 "$tmp" # the read-only case runs as nobody
 cd "$tmp"
 
 # fixtures
@@ -75,8 +76,13 @@ try "a damaged stream" "$BIN/msd" truncated.gfr
 try "a window of one frame" "$BIN/msd" --from 0.05 good.gfr
 try "a 2-point fit window" sh -c "$BIN/msd good.gfr | $BIN/fitdiff --from 0.01 --to 0.02"
 try "text that is not an msd table" sh -c "echo 'a b c' | $BIN/fitdiff"
+try "a frame stream instead of an msd table" "$BIN/fitdiff" good.gfr
+try "a substrate stream (no frames)" "$BIN/msd" sub.gfr
+try "-o a read-only file (not as root)" sh -c "printf x > ro.txt && chmod 444 ro.txt && setpriv --reuid=65534 --regid=65534 --clear-groups $BIN/msd -o ro.txt good.gfr"
+try "-o /dev/full" "$BIN/msd" -o /dev/full good.gfr
 try "a damaged stream" "$BIN/vdf" flipped.gfr
 try "no frames in the window" "$BIN/vdf" --from 5 good.gfr
 try "--bin 0" "$BIN/vdf" --bin 0 good.gfr
 try "--rmax beyond L/2" "$BIN/rdf" --rmax 50 good.gfr
+try "a substrate stream (no frames)" "$BIN/rdf" sub.gfr
 try "a damaged stream" "$BIN/rdf" truncated.gfr

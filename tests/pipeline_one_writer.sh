@@ -5,9 +5,10 @@
 # first must still give the trajectory of a run left alone (issue 19).  TAP.
 #
 # A smoke run takes milliseconds, so the job line is given a GRANSIM that
-# runs the real one and holds it stopped (SIGSTOP) for two seconds a moment
-# after it starts: the first copy is then certainly live, holding its locks,
-# while the second copy starts.
+# runs the real one 8 simulated seconds long (the same for every copy and the
+# reference) and holds it stopped (SIGSTOP) for three seconds once its first
+# checkpoint is there: the first copy is then certainly live, holding its
+# locks, while the second copy starts.
 #
 # What gransim can do it does (the second gransim is refused at once,
 # touching nothing).  But pipelines/run.sh, when its resume is refused (exit
@@ -23,11 +24,13 @@ tap_need "$BIN/gransim" "$BIN/gframe" "$BIN/mksubstrate"
 tap_tmp pipeline_one_writer
 
 cat >slow-gransim <<EOF
-#!/bin/sh
-"$BIN/gransim" "\$@" &
+#!/bin/bash
+ck=
+for ((i = 1; i < \$#; i++)); do [ "\${!i}" = --checkpoint ] && j=\$((i + 1)) && ck=\${!j}; done
+"$BIN/gransim" "\$@" --time 8 &
 pid=\$!
-sleep 0.3
-kill -STOP \$pid 2>/dev/null && sleep 2 && kill -CONT \$pid
+for k in \$(seq 500); do [ -s "\$ck" ] && break; kill -0 \$pid 2>/dev/null || break; sleep 0.01; done
+kill -STOP \$pid 2>/dev/null && sleep 3 && kill -CONT \$pid
 wait \$pid
 EOF
 chmod +x slow-gransim
@@ -37,7 +40,7 @@ frames() { "$BIN/gframe" dump "$1" 2>/dev/null | grep -v '^#' | md5sum | cut -c1
 # the slow gransim and the run.sh given
 job_line() {
     make -s -C "$TOP/pipelines" PRESET=smoke BIN="$BIN" GRANSIM="$tmp/slow-gransim" OUT="$1" \
-        CHECKPOINT_EVERY=0.01 jobs 2>/dev/null | head -n 1 | sed "s|sh run.sh|sh $2|"
+        CHECKPOINT_EVERY=0.5 jobs 2>/dev/null | head -n 1 | sed "s|sh run.sh|sh $2|"
 }
 
 # twice OUT RUNSH: the job line started, then a second copy while it is stopped
@@ -46,7 +49,9 @@ twice() {
     line=$(job_line "$1" "$2")
     (cd "$TOP/pipelines" && sh -c "$line") >first.out 2>first.err &
     first=$!
-    sleep 1
+    local k
+    for k in $(seq 500); do [ -s "$(ls "$1"/runs/*.ckpt 2>/dev/null | head -n 1)" ] && break; sleep 0.01; done
+    sleep 0.2
     ino=$(stat -c %i "$1"/runs/*.gfr.tmp 2>/dev/null)
     (cd "$TOP/pipelines" && sh -c "$line") >second.out 2>second.err
     second=$?
