@@ -136,6 +136,10 @@ void gt_ckpt_lock(gt_ckpt *k, const char *path)
             long holder;
             if (gt_lock_try(fd, &holder)) {
                 if (errno != EWOULDBLOCK) gt_die("%s: cannot lock it: %s", path, strerror(errno));
+                if (!names(fd, path)) { /* the holder put a new checkpoint in place meanwhile: ask that one */
+                    close(fd);
+                    continue;
+                }
                 gt_lock_die(path, holder);
             }
             if (!names(fd, path)) { /* replaced meanwhile: look again */
