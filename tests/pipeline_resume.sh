@@ -6,8 +6,8 @@
 #
 # The smoke preset's runs (70 of 0.35-0.65 s) with a checkpoint every 0.1
 # simulated s; the sweep is killed with SIGKILL, make, its shells and the
-# simulators at once (a machine going down), six times at random moments,
-# then a make finishes it.  Frames are compared as gframe dump prints them (the headers
+# simulators at once (a machine going down), six times at random moments
+# while runs are going, then a make finishes it.  Frames are compared as gframe dump prints them (the headers
 # differ: they record the paths of each sweep).
 . "$(dirname "$0")/tap.bash"
 TOP=$(cd "$(dirname "$0")/.." && pwd)
@@ -29,7 +29,7 @@ frames() {
 }
 frames ref >ref.sums
 
-# six kills at random moments 0.5-2.5 s into a make, then one left to finish
+# six kills while runs are going, then one left to finish
 kills=0 done_=0
 for attempt in 1 2 3 4 5 6 7; do
     setsid "${M[@]}" OUT="$tmp/cut" -j2 runs >>cut.log 2>&1 &
@@ -38,7 +38,18 @@ for attempt in 1 2 3 4 5 6 7; do
         wait "$pid" && done_=1
         break
     fi
-    sleep "$(awk -v s="$attempt" 'BEGIN { srand(s); printf "%.2f", 0.5 + 2 * rand() }')"
+    # once runs are going (make alone takes seconds to read the Makefile on
+    # a loaded machine, and a kill then stops no run): odd attempts the
+    # moment a run has a checkpoint (a smoke run lasts some 60 ms, so a
+    # random moment may well find none), even ones at a random moment
+    want='*.tmp'
+    [ $((attempt % 2)) -eq 1 ] && want='*.ckpt'
+    for k in $(seq 3000); do
+        ls "$tmp"/cut/runs/$want >/dev/null 2>&1 && break
+        kill -0 "$pid" 2>/dev/null || break
+        sleep 0.01
+    done
+    [ $((attempt % 2)) -eq 0 ] && sleep "$(awk -v s="$attempt" 'BEGIN { srand(s); printf "%.2f", 0.05 + 0.6 * rand() }')"
     if kill -0 "$pid" 2>/dev/null; then
         kill -KILL -- -"$pid" 2>/dev/null
         wait "$pid" 2>/dev/null
