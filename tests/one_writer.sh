@@ -68,7 +68,9 @@ s=$?
 ok $? "gransim --resume of the live run's checkpoint is refused (status $s)"
 [ $s -ne 1 ] && [ $s -ne 1 ] && diag resume.err
 wait_for c.ckpt.prev
-"$G" --resume c.ckpt.prev --checkpoint d.ckpt -q 2>resume.err
+# a copy of it: the live run replaces c.ckpt.prev at every checkpoint
+for k in $(seq 50); do cp c.ckpt.prev snap.ckpt 2>/dev/null && break; sleep 0.01; done
+"$G" --resume snap.ckpt --checkpoint d.ckpt -q 2>resume.err
 s=$?
 [ $s -eq 1 ] && grep -q "^gransim: c\.gfr: in use: process $first is writing it" resume.err && ! ls d.ckpt* >/dev/null 2>&1
 ok $? "a resume from its previous checkpoint into the same output is refused too (status $s)"
@@ -95,6 +97,7 @@ s=$?
 [ $s -eq 0 ] && "$BIN/gframe" verify -q c.gfr && [ "$(frames c.gfr)" = "$ref" ]
 ok $? "the first run exits 0 and its trajectory verifies with the frames of a run left alone (status $s)"
 [ $s -ne 0 ] && diag first.err
+rm -f snap.ckpt
 ! ls c.ckpt.tmp other* d.ckpt* >/dev/null 2>&1
 ok $? "no placeholder or stray file is left behind"
 
