@@ -37,6 +37,7 @@
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "gtool.h"
@@ -177,7 +178,13 @@ void gt_ckpt_lock(gt_ckpt *k, const char *path)
 
 int gt_ckpt_open_tmp(gt_ckpt *k)
 {
-    if (k->placeholder && names(k->fd, k->tmp)) {
+    /* our checkpoint (or placeholder) removed or replaced under us: another
+     * program took the run's files (rm, a second copy of the job started
+     * afresh); writing on would fight it */
+    if (k->fd >= 0 && !names(k->fd, k->placeholder ? k->tmp : k->path))
+        gt_die("%s: removed or replaced by another program while this run held it: stopping (another copy of "
+               "this run?)", k->placeholder ? k->tmp : k->path);
+    if (k->placeholder) {
         if (ftruncate(k->fd, 0) || lseek(k->fd, 0, SEEK_SET) < 0)
             gt_die("cannot write checkpoint %s: %s", k->tmp, strerror(errno));
         int fd = k->fd;
@@ -185,12 +192,20 @@ int gt_ckpt_open_tmp(gt_ckpt *k)
         k->placeholder = 0;
         return fd;
     }
-    for (;;) {
+    for (int tries = 0;; tries++) {
         int fd = open(k->tmp, O_RDWR | O_CREAT | O_NOFOLLOW | O_NOCTTY | O_CLOEXEC, 0666);
         if (fd < 0) gt_die("cannot write checkpoint %s: %s", k->tmp, strerror(errno));
-        /* only a second run refused a moment ago can hold it (it looked at
-         * NAME.tmp while we held NAME): wait for it to go */
-        while (flock(fd, LOCK_EX) && errno == EINTR) {}
+        /* only a second run being refused can hold it for a moment (it
+         * looked at NAME.tmp while we held NAME): wait up to 2 s for it */
+        long holder;
+        if (gt_lock_try(fd, &holder)) {
+            if (errno != EWOULDBLOCK) gt_die("%s: cannot lock it: %s", k->tmp, strerror(errno));
+            close(fd);
+            if (tries >= 100) gt_lock_die(k->tmp, holder);
+            struct timespec ts = {0, 20 * 1000 * 1000};
+            nanosleep(&ts, NULL);
+            continue;
+        }
         if (!names(fd, k->tmp)) {
             close(fd);
             continue;
@@ -198,6 +213,13 @@ int gt_ckpt_open_tmp(gt_ckpt *k)
         if (ftruncate(fd, 0)) gt_die("cannot write checkpoint %s: %s", k->tmp, strerror(errno));
         return fd;
     }
+}
+
+void gt_ckpt_check(const gt_ckpt *k, int fd)
+{
+    if (!names(fd, k->tmp))
+        gt_die("%s: removed or replaced by another program while this run wrote it: stopping (another copy of "
+               "this run?)", k->tmp);
 }
 
 void gt_ckpt_placed(gt_ckpt *k, int fd)

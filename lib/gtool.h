@@ -148,7 +148,12 @@ typedef struct {
     int placeholder; /* fd is an unused NAME.tmp made at start (removed at exit) */
 } gt_ckpt;
 void gt_ckpt_lock(gt_ckpt *k, const char *path);
+/* Also exits 1 when the run's checkpoint was removed or replaced by another
+ * program (a second copy of the job that started afresh): writing on would
+ * fight it. */
 int gt_ckpt_open_tmp(gt_ckpt *k);
+/* Before the rename: exits 1 when NAME.tmp is no longer fd's file. */
+void gt_ckpt_check(const gt_ckpt *k, int fd);
 void gt_ckpt_placed(gt_ckpt *k, int fd);
 
 /* Open a reader over argv-style inputs (none means stdin); exits 1 on error. */

@@ -37,15 +37,15 @@ wait_for() {
 first=$!
 wait_for c.gfr
 before=$(cksum <c.gfr)
-t0=$(date +%s%N)
 "$G" "${ARGS[@]}" --seed 5 --checkpoint c.ckpt --checkpoint-every 1 -o c.gfr 2>second.err
 s=$?
-t1=$(date +%s%N)
 [ $s -eq 1 ] && [ "$(wc -l <second.err)" -eq 1 ] && grep -q "^gransim: c\.ckpt: in use: process $first is writing it" second.err
 ok $? "a second run on the same output and checkpoint exits 1 with one line naming the checkpoint and process $first (status $s)"
 [ $s -ne 1 ] && diag second.err
-[ $(((t1 - t0) / 1000000)) -lt 2000 ]
-ok $? "it is refused at once ($(((t1 - t0) / 1000000)) ms), not at its first checkpoint or frame"
+# at once: before its first step, so while the first run (40 s simulated)
+# still runs, and without a word of progress (no timing asserted)
+kill -0 $first 2>/dev/null && ! grep -q 'stopped\|step' second.err
+ok $? "it is refused at start, while the first run still goes"
 
 "$G" "${ARGS[@]}" --seed 5 --checkpoint other.ckpt --checkpoint-every 1 -o c.gfr 2>second.err
 s=$?
@@ -108,18 +108,17 @@ first=$!
 wait_for c.ckpt.prev
 kill -KILL $first 2>/dev/null
 wait $first 2>/dev/null
-t0=$(date +%s%N)
 "$G" --resume c.ckpt --checkpoint c.ckpt -q 2>resume.err
 s=$?
 [ $s -eq 0 ] && "$BIN/gframe" verify -q c.gfr && [ "$(frames c.gfr)" = "$ref" ]
-ok $? "after kill -9 the run resumes at once (no stale lock) and gives the frames of a run left alone (status $s)"
+ok $? "after kill -9 the run resumes (no stale lock blocks it) and gives the frames of a run left alone (status $s)"
 [ $s -ne 0 ] && diag resume.err
 
 # ---- two tools on one -o ------------------------------------------------------
 # the first holds its output while its input trickles in
-{ head -c 20000 ref.gfr; sleep 2; tail -c +20001 ref.gfr; } | "$BIN/gframe" cat -o t.gfr 2>cat1.err &
+{ head -c 20000 ref.gfr; sleep 4; tail -c +20001 ref.gfr; } | "$BIN/gframe" cat -o t.gfr 2>cat1.err &
 cat1=$!
-sleep 0.5
+for k in $(seq 200); do [ -e t.gfr.tmp ] && break; sleep 0.1; done
 for cmd in "gframe cat" "gframe dump" "gframe xyz" msd vdf rdf; do
     # shellcheck disable=SC2086
     $BIN/$cmd -o t.gfr ref.gfr >/dev/null 2>tool.err
@@ -128,6 +127,8 @@ for cmd in "gframe cat" "gframe dump" "gframe xyz" msd vdf rdf; do
     ok $? "$cmd -o a file gframe cat is writing is refused, naming process $cat1 (status $s)"
     [ $s -ne 1 ] && diag tool.err
 done
+kill -0 $cat1 2>/dev/null
+ok $? "the first tool was still writing during all of the above"
 wait $cat1
 s=$?
 [ $s -eq 0 ] && [ "$(frames t.gfr)" = "$ref" ] && [ ! -e t.gfr.tmp ]

@@ -645,6 +645,7 @@ static int write_checkpoint(run *r)
     /* keep the previous checkpoint until the new one is in place */
     unlink(prev);
     if (link(r->checkpoint, prev) && errno != ENOENT) gt_warn("cannot keep %s: %s", prev, strerror(errno));
+    gt_ckpt_check(&r->ckl, fd);
     if (rename(tmp, r->checkpoint)) gt_die("cannot move checkpoint into place as %s: %s", r->checkpoint, strerror(errno));
     gt_ckpt_placed(&r->ckl, fd); /* fd keeps the checkpoint locked while the run lives */
     free(tmp);
