@@ -11,7 +11,8 @@
 # three are there and the key matches, the run resumes (gransim cuts OUT.tmp
 # back to the checkpoint's bytes and goes on, bit for bit as an
 # uninterrupted run); otherwise it starts afresh, so a changed binary or
-# argument never continues an old run.  A resume gransim refuses (a damaged
+# argument never continues an old run.  OUT.key is also the run's lock: a
+# second copy of the same run exits 1 at once.  A resume gransim refuses (a damaged
 # checkpoint) also starts afresh.  When the run has finished, OUT.tmp is
 # moved to OUT and the checkpoint removed.  Exit status: gransim's (128 + the
 # signal when it was stopped by one).
@@ -21,6 +22,14 @@ ck=$out.ckpt
 tmp=$out.tmp
 key=$out.key
 want="$(cat "$args") | $(cksum <"$gransim")"
+# One copy of a run at a time (a job started twice, a requeued Slurm job):
+# a second copy stops here, before it could remove the live run's files.
+# The lock goes with the process, so a killed copy leaves none behind.
+exec 9>>"$key" || exit 1
+if command -v flock >/dev/null && ! flock -n 9; then
+    echo "run.sh: $out: another copy of this run is going on" >&2
+    exit 1
+fi
 
 fresh() {
     rm -f "$ck" "$ck.prev" "$ck.tmp" "$tmp"
@@ -44,4 +53,7 @@ else
     s=$?
 fi
 [ $s -eq 0 ] || exit $s
-mv "$tmp" "$out" && rm -f "$ck" "$ck.prev" "$ck.tmp" "$key"
+# the checkpoint and key go first: a kill between the two steps leaves only
+# OUT.tmp, which the next make runs afresh, never a stale checkpoint beside
+# a finished trajectory
+rm -f "$ck" "$ck.prev" "$ck.tmp" "$key" && mv "$tmp" "$out"

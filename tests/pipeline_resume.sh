@@ -78,10 +78,12 @@ ok $? "make then has no run left to do"
 run=G3.5-e0.36-n10-r1
 mkdir -p stale
 cp cut/runs/$run.gfr stale.gfr
-sh "$TOP/pipelines/run.sh" "$BIN/gransim" "$tmp/stale/$run.gfr" cut/subs/sub-1.gfr cut/args/$run.args 0.02 2>stale.err &
+# killed as a crash kills it, run.sh with its gransim (killing the shell
+# alone would leave its gransim running, holding the run's files)
+setsid sh "$TOP/pipelines/run.sh" "$BIN/gransim" "$tmp/stale/$run.gfr" cut/subs/sub-1.gfr cut/args/$run.args 0.02 2>stale.err &
 pid=$!
 sleep 0.3
-kill -KILL $pid 2>/dev/null
+kill -KILL -- -$pid 2>/dev/null
 wait $pid 2>/dev/null
 sed 's/--seed 1/--seed 2/' cut/args/$run.args >seed2.args
 sh "$TOP/pipelines/run.sh" "$BIN/gransim" "$tmp/stale/$run.gfr" cut/subs/sub-1.gfr seed2.args 0.02 2>>stale.err

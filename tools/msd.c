@@ -407,6 +407,7 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
         for (uint32_t i = 0; i < n; i++) dst[2 * i] = src[3 * i], dst[2 * i + 1] = src[3 * i + 1];
     }
     if (rc != GF_END) gt_die_reader(r, rc);
+    if (sp.T == 0) gt_substrate_only(r, name);
     gf_reader_close(r);
     if (sp.T == 0) gt_die("%s: the window holds no frames", name);
     long T = sp.T;
@@ -568,6 +569,7 @@ static void run_stream(const config *c, const gt_group *g, const gt_opts *o, res
         stream_add(&s, (uint64_t)(sp.T - 1), cur);
     }
     if (rc != GF_END) gt_die_reader(r, rc);
+    if (sp.T == 0) gt_substrate_only(r, name);
     gf_reader_close(r);
     if (sp.T == 0) gt_die("%s: the window holds no frames", name);
     stream_flush(&s);
@@ -774,9 +776,17 @@ int main(int argc, char **argv)
     if (pg) write_per_grain(pg, &c, res, ng, &tb, argc, argv, groups, ng);
     gt_output out;
     FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
-    gt_table_header(fp, argc, argv, groups, ng, res[0].scene,
-                    c.vacf ? "lag[s] vacf[cm^2/s^2] stderr[cm^2/s^2] samples D-green-kubo[cm^2/s]"
-                           : "lag[s] msd[cm^2] stderr[cm^2] samples");
+    /* an ensemble keeps its realisations: each one's grain-averaged MSD and
+     * its error between grains, so that fitdiff reading this table alone
+     * (msd --ensemble a b c | fitdiff) gets the error of D from their spread,
+     * as from one table per realisation */
+    int per_real = ensemble && !c.vacf;
+    char *cols = xmalloc(128 + (size_t)(per_real ? ng : 0) * 48), *cp = cols;
+    cp += sprintf(cp, "%s", c.vacf ? "lag[s] vacf[cm^2/s^2] stderr[cm^2/s^2] samples D-green-kubo[cm^2/s]"
+                                   : "lag[s] msd[cm^2] stderr[cm^2] samples");
+    for (int k = 0; per_real && k < ng; k++) cp += sprintf(cp, " msd_r%d[cm^2] stderr_r%d[cm^2]", k, k);
+    gt_table_header(fp, argc, argv, groups, ng, res[0].scene, cols);
+    free(cols);
     summary(fp, &c, res, ng, ensemble, &tb);
     if (c.vacf)
         fprintf(fp, "# vacf: <v(t0) . v(t0 + lag)> of the horizontal velocity; D-green-kubo: half its integral from "
@@ -787,6 +797,10 @@ int main(int argc, char **argv)
         if (c.vacf) {
             if (m > 0) gk += 0.25 * (tb.msd[m - 1] + tb.msd[m]) * tb.dt;
             fprintf(fp, " %.17g", gk);
+        }
+        for (int k = 0; per_real && k < ng; k++) {
+            double N = res[k].n;
+            fprintf(fp, " %.17g %.17g", res[k].mean[m], res[k].n > 1 ? sqrt(res[k].m2[m] / (N - 1) / N) : NAN);
         }
         fputc('\n', fp);
         if (ferror(fp)) break;

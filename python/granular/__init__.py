@@ -38,10 +38,13 @@ Trajectory
     for frame in trajectory      every frame, every record checked up to
                                  the last end record.
     window(t_from=None, t_to=None, every=1, fields=None)
-                                 the frames with t_from <= time <= t_to (s,
-                                 less or plus 1e-9 max(1, |t|) s), every
-                                 every-th, as gframe dump --from --to
-                                 --every: t_from is found through the index
+                                 the frames with t_from <= time <= t_to (s),
+                                 every every-th, as gframe dump --from --to
+                                 --every: a bound takes a frame whose named
+                                 time (a gransim run's transient + k every)
+                                 is within half a time step of it, or whose
+                                 stored time is the bound as printed (1e-9
+                                 relative); t_from is found through the index
                                  on regular files;
                                  the input after the window is still read
                                  (not decoded), so damage there is reported.

@@ -8,9 +8,11 @@ frame index, the first frame at or after a time (less a relative slack of
 1e-9, so that a time printed with %.17g selects its frame), goes back to
 the key frame at or before it and decodes forward from there; files that
 end before the time are skipped whole.  window() is the time window of
-gframe cat, dump and xyz (gt_window.c): frames up to a time (with the same
-slack), every k-th, and then the rest of the input read without decoding,
-so that damage after the window is still reported.
+gframe cat, dump and xyz (gt_window.c): the frames a bound names (Naming:
+a gransim stream's frames by the time the run asked for, within half a
+step, or by their stored times as printed), every k-th, and then the rest
+of the input read without decoding, so that damage after the window is
+still reported.
 """
 from .errors import Damage, FormatError
 from .frames import FrameDecoder
@@ -25,6 +27,71 @@ CHUNK_BYTES = 1 << 22  # ... or fewer when their inflated blocks reach this
 def slack(t):
     """The tolerance of a time given by a user: 1e-9 relative, at least 1e-9 s."""
     return 1e-9 * max(1.0, abs(t))
+
+
+def _scene_float(scene, key):
+    try:
+        v = scene.float(key, float("nan"))
+    except ValueError:
+        return float("nan")
+    return v
+
+
+class Naming:
+    """How a bound names frames (gt_window.c).  gransim (scene keys dt,
+    transient, every) writes frame k at step round(transient/dt) + k
+    round(every/dt), so its stored time drifts from the time the run asked
+    for, transient + k every, its named time.  A bound takes a frame whose
+    named time is within half a step of it (or 1e-9 relative), or whose
+    stored time matches it as printed (1e-9 relative).  Without those keys
+    the named time is the stored one."""
+
+    def __init__(self, scene):
+        self.named, self.half_step = False, 0.0
+        dt = _scene_float(scene, "dt")
+        if not (dt > 0) or dt == float("inf"):
+            return
+        self.half_step = dt / 2
+        tr, ev = _scene_float(scene, "transient"), _scene_float(scene, "every")
+        if not (tr >= 0) or not (ev >= dt * (1 - 1e-9)) or tr / dt > 9e15 or ev / dt > 9e15:
+            return
+        self.first_step = _llround(tr / dt)
+        self.every_steps = _llround(ev / dt)
+        if self.every_steps == 0:
+            return
+        self.named, self.transient, self.interval = True, tr, ev
+        self.drift = abs(self.every_steps * dt - ev)
+
+    def time(self, frame):
+        """The time frame is known by."""
+        if not self.named or frame.step < self.first_step:
+            return frame.time
+        d = frame.step - self.first_step
+        if d % self.every_steps:
+            return frame.time
+        return self.transient + (d // self.every_steps) * self.interval
+
+    def slack(self, t):
+        return max(self.half_step, slack(t))
+
+    def before(self, frame, t_from):
+        return self.time(frame) < t_from - self.slack(t_from) and frame.time < t_from - slack(t_from)
+
+    def after(self, frame, t_to):
+        return self.time(frame) > t_to + self.slack(t_to) and frame.time > t_to + slack(t_to)
+
+    def seek_time(self, t_from):
+        """A stored time early enough for the first frame named t_from."""
+        early = self.slack(t_from)
+        if self.named:
+            early += self.drift * (max(0.0, (t_from - self.transient) / self.interval) + 1)
+        return t_from - early
+
+
+def _llround(x):
+    """C's llround: to the nearest integer, halves away from zero."""
+    import math
+    return int(math.floor(x + 0.5)) if x >= 0 else -int(math.floor(-x + 0.5))
 
 
 class Pass:
@@ -124,9 +191,12 @@ def window(paths, first, want, t_from=None, t_to=None, every=1, chunk=CHUNK_FRAM
     try:
         seen = 0
         try:
-            frame = p.seek_time(t_from) if t_from is not None else p.next_frame()
+            naming = Naming(first.scene)
+            frame = p.seek_time(naming.seek_time(t_from)) if t_from is not None else p.next_frame()
+            while frame is not None and t_from is not None and naming.before(frame, t_from):
+                frame = p.next_frame()
             while frame is not None:
-                if t_to is not None and frame.time > t_to + slack(t_to):
+                if t_to is not None and naming.after(frame, t_to):
                     break
                 if seen % every == 0:
                     batch.append(frame)

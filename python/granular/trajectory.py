@@ -107,9 +107,10 @@ class Trajectory:
 
     def window(self, t_from=None, t_to=None, every=1, fields=None):
         """Iterate over the frames with t_from <= time <= t_to (seconds; each
-        bound optional, less or plus a slack of 1e-9 max(1, |t|) s), every
-        every-th from the first, as gframe dump --from --to --every gives
-        them.  fields: which to decode (default: those asked for at open).
+        bound optional; a bound takes the frame whose named time, transient
+        + k every in a gransim run, lies within half a time step of it, or
+        whose stored time is the bound as printed), every every-th from the
+        first, as gframe dump --from --to --every gives them.  fields: which to decode (default: those asked for at open).
         After the window the rest of the input is read, CRC-checked but not
         decoded, so damage after it is reported too."""
         _check_window(t_from, t_to, every)
