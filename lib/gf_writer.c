@@ -353,7 +353,6 @@ int gf_writer_put_substrate(gf_writer *w, uint32_t n, const double *xy)
     return fail(w, rc);
 }
 
-void gf_writer_force_key(gf_writer *w) { w->force_key = 1; }
 
 int gf_writer_put_frame(gf_writer *w, const gf_frame *f)
 {

@@ -192,8 +192,6 @@ int gf_writer_put_substrate(gf_writer *w, uint32_t n, const double *xy);
 /* Frame record with the fields f->fields (others are not stored).  Particle
  * count must match the first frame's.  Time must not decrease. */
 int gf_writer_put_frame(gf_writer *w, const gf_frame *f);
-/* Make the next frame a key frame (no delta coding against earlier frames). */
-void gf_writer_force_key(gf_writer *w);
 
 /* A checkpoint: a time, a step, and named binary items the program defines. */
 typedef struct {
@@ -264,7 +262,7 @@ int gf_reader_next_frame(gf_reader *r, gf_frame *f);
 int gf_reader_seek_time(gf_reader *r, double t);
 /* Only for the current file's records as they come: the next record's type,
  * payload and length, undecoded (payload belongs to the reader).  GF_END after
- * the end record.  A checkpoint's items are decoded by gf_checkpoint_items. */
+ * the end record.  A checkpoint's items are decoded by gf_reader_checkpoint. */
 int gf_reader_next_raw(gf_reader *r, uint32_t *type, const void **payload, uint64_t *len);
 /* After a damage error (GF_ECRC, GF_ETRUNC, GF_EFORMAT, GF_ELIMIT, GF_EZLIB)
  * in a regular file: clear it and go on at the next intact record, the first

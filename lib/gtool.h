@@ -25,6 +25,9 @@ enum { GT_EXIT_OK = 0, GT_EXIT_DATA = 1, GT_EXIT_USAGE = 2 };
 /* Parameter kinds. */
 enum { GT_STR = 0, GT_NUM, GT_INT, GT_FLAG };
 
+/* pi, for the tools' geometry (the simulator has its own, GS_PI) */
+#define GT_PI 3.14159265358979323846
+
 typedef struct {
     const char *key;   /* long option and scene-file key */
     int kind;          /* GT_STR, GT_NUM (double), GT_INT, GT_FLAG (no argument) */

@@ -178,7 +178,7 @@ refused 2 'ckdir.*is a directory' "--checkpoint naming a directory" "${BASE[@]}"
 refused 1 'no-such-dir.*No such file' "--checkpoint in a folder that does not exist" "${BASE[@]}" --checkpoint no-such-dir/x.ckpt
 
 # ---- batch use: progress lines, a reader that leaves ----------------------------------
-"$S" --L 4 --substrate sub.gfr --transient 0 --time 2 --progress-every 0.05 -o /dev/null 2>progress.err
+"$S" --L 4 --substrate sub.gfr --transient 0 --time 10 --progress-every 0.02 -o /dev/null 2>progress.err
 s=$?
 lines=$(grep -c '^gransim: t = [0-9.]* s ([0-9.]*%), .* simulated s per wall s, ETA' progress.err)
 [ $s -eq 0 ] && [ "$lines" -ge 2 ] && ! grep -q $'\r' progress.err

@@ -65,7 +65,6 @@
 #define REACH 2             /* cells either side an exclusion disk can reach:
                                dmin / s < sqrt(2) + dmin / L < 2 */
 
-#define PI 3.14159265358979323846
 
 #define XSTR(x) STR(x)
 #define STR(x) #x
@@ -281,7 +280,7 @@ typedef struct {
     int quiet;
 } request;
 
-static double coverage(double n, double d, double L) { return n * PI * d * d / (4 * L * L); }
+static double coverage(double n, double d, double L) { return n * GT_PI * d * d / (4 * L * L); }
 
 static void validate(const gt_opts *o, request *q)
 {
@@ -301,7 +300,7 @@ static void validate(const gt_opts *o, request *q)
     if (gt_given(o, "phi")) {
         if (gt_given(o, "n")) gt_usage("give --n or --phi, not both");
         double phi = gt_num(o, "phi", 0, INFINITY);
-        double n = phi * 4 * q->L * q->L / (PI * q->diameter * q->diameter);
+        double n = phi * 4 * q->L * q->L / (GT_PI * q->diameter * q->diameter);
         if (n > GF_MAX_SUBSTRATE)
             gt_usage("option '--phi': %g means %.3g scatterers, more than %u", phi, n, GF_MAX_SUBSTRATE);
         q->n = (uint32_t)lround(n);
@@ -314,7 +313,7 @@ static void validate(const gt_opts *o, request *q)
         gt_die("%u scatterers with dmin %g cm in a %g cm box mean coverage %.4f (n pi dmin^2 / 4 L^2), "
                "beyond the random sequential addition jamming limit %g (about %.0f fit)",
                q->n, q->dmin, q->L, cov, RSA_JAMMING,
-               floor(RSA_JAMMING * 4 * q->L * q->L / (PI * q->dmin * q->dmin)));
+               floor(RSA_JAMMING * 4 * q->L * q->L / (GT_PI * q->dmin * q->dmin)));
 }
 
 static gf_scene *make_scene(const request *q, int argc, char **argv)

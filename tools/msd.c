@@ -128,8 +128,9 @@ static void *xcalloc(size_t n, size_t size)
 
 /* Frames must be equally spaced: each interval equal to the first within a
  * relative 1e-6, or within one integration step when the scene names it
- * (gransim's key dt, far below the interval): gransim writes frame k at the
- * step nearest transient + k every, so its intervals differ by a step. */
+ * (gransim's key dt, far below the interval).  gransim writes frames a
+ * whole number of steps apart, so its intervals are equal; streams cut and
+ * joined by other programs may differ by a step. */
 typedef struct {
     long T;
     double t0, prev, first, tol, dtsim, maxdev;

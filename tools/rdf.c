@@ -51,7 +51,6 @@
 #include "gframe.h"
 #include "gtool.h"
 
-#define PI 3.14159265358979323846
 
 static const gt_param params[] = {
     {"output", GT_STR, "-", "", "output text file", 'o'},
@@ -460,7 +459,7 @@ static void normalise(const geometry *g, const uint64_t *c, double frames, uint3
 {
     double pairs = (double)n * (double)(n - 1) / (g->L * g->L); /* ordered pairs per area */
     for (int k = 0; k < g->nbins; k++) {
-        double area = PI * (g->edge[k + 1] * g->edge[k + 1] - g->edge[k] * g->edge[k]);
+        double area = GT_PI * (g->edge[k + 1] * g->edge[k + 1] - g->edge[k] * g->edge[k]);
         out[k] = 2.0 * (double)c[k] / (frames * pairs * area);
     }
 }
