@@ -14,13 +14,7 @@ set -u
 BIN=$1
 BB=$2
 HERE=$(cd "$(dirname "$0")" && pwd)
-PY=
-for p in ${PYTHON:-} /usr/bin/python3 python3; do
-    if command -v "$p" >/dev/null 2>&1 && "$p" -c 'import numpy' 2>/dev/null; then
-        PY=$p
-        break
-    fi
-done
+. "$HERE/../mk/numpy-python.sh"
 if [ -z "$PY" ]; then
     echo "skipped: no python3 with numpy (apt-get install python3-numpy)"
     exit 0

@@ -26,13 +26,7 @@ M=$BIN/mksubstrate
 MSD=$BIN/msd
 tap_need "$G" "$S" "$M" "$MSD"
 
-PY=
-for p in ${PYTHON:-} /usr/bin/python3 python3; do
-    if command -v "$p" >/dev/null 2>&1 && "$p" -c 'import numpy' 2>/dev/null; then
-        PY=$p
-        break
-    fi
-done
+. "$(dirname "$0")/../mk/numpy-python.sh"
 if [ -z "$PY" ]; then
     echo "1..0 # SKIP no python3 with numpy (Debian: apt-get install python3-numpy)"
     exit 0
