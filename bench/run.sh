@@ -151,7 +151,7 @@ for L in 16 32 64 160; do
         awk -v n="$n" -v runs="$runs" -v dt=7.1e-7 '
             /ns per grain-step/ { for (i = 1; i <= NF; i++) if ($i == "simulated") wall += 0.3 / $(i - 1) }
             /free flights in closed form/ { fl += $7 }
-            /rebuilt alone/ { for (i = 1; i <= NF; i++) if ($i == "pair") pl += $(i - 1) }
+            /one grain at a time/ { for (i = 1; i <= NF; i++) if ($i == "pair") pl += $(i - 1) }
             /^rss / { if ($2 / 1024 > m) m = $2 / 1024 }
             END { printf "%.6f %.6g %.1f %.3g\n", 1e9 * wall / (runs * n * 0.3 / dt), fl / (runs * n * 0.3), m, pl / (runs * n) }' \
             "$D/scale-$L-$round.err"

@@ -14,7 +14,7 @@
 set -eu
 : "${PRESET:?}" "${L:?}" "${REALISATIONS:?}" "${TRANSIENT:?}" "${TIME:?}" "${NS:?}" "${GAMMAS:?}" "${ENS:?}"
 : "${SIGMA:=0.44}" "${FIT_FROM:?}" "${FIT_TO:?}" "${TAIL_RANGES:=}" "${LONG_POINTS:=}" "${BIG_POINTS:=}"
-: "${EINSTEIN_FITS:=}" "${LONG_TIME:=}" "${BIG_L:=}" "${PHI_MID_N:=}"
+: "${EINSTEIN_FITS:=}" "${LONG_TIME:=}" "${BIG_L:=}" "${PHI_MID_N:=}" "${LONG_REALISATIONS:=}"
 [ $# -ge 1 ] || { echo "report.sh: give LAW=OUT for each sweep" >&2; exit 2; }
 LAWS="" NL=0
 for a in "$@"; do
@@ -170,7 +170,7 @@ f78() { g=$1 e=$2 pmid=$3 pout=$4
 f9a() { k=0 txt=""
     for g in $GAMMAS; do
         set -- $(gcont G$g-e0.36-n$NHIGH) $(gcont G$g-e0.66-n$NHIGH) $(gcont G$g-e1.0-n$NHIGH)
-        txt="$txt Γ $g: $(printf '%.2f, %.2f, %.2f' $1 $3 $5);"
+        txt="$txt Γ $g: $(pm $1 $2), $(pm $3 $4), $(pm $5 $6);"
         [ "$(above $1 $2 $3 $4)$(above $3 $4 $5 $6)" = 11 ] && k=$((k + 1))
     done
     echo "g(σ) for e_n 0.36, 0.66, 1:${txt%;}|$([ $k -eq 2 ] && echo 1 || echo 0)"; }
@@ -296,7 +296,7 @@ row 11b "... most at φ $(phi $NLOW), e_n 0.36" f11b
 row 11c "... and not for e_n 1" f11c
 echo
 if [ -s "$tmp/none" ]; then
-    echo "Reproduced by no law: $(sort -u "$tmp/none" | tr '\n' ' ' | sed 's/ $//; s/ /, /g')."
+    echo "$(if [ $NL -gt 1 ]; then echo "Reproduced by no law"; else echo "Not reproduced"; fi): $(sort -u -V "$tmp/none" | tr '\n' ' ' | sed 's/ $//; s/ /, /g')."
     echo
 fi
 
@@ -364,7 +364,7 @@ if [ -n "$LONG_POINTS$BIG_POINTS" ]; then
     echo "The paper ran \"sets of longer runs (80 s) for three different sets of parameters, and one set of runs"
     echo "for a bigger system (L = 16 √2 = 22.63 cm)\" and found D independent of the run's length and the"
     echo "box.  Here: D fitted over $FIT_FROM-$FIT_TO s in the standard runs (realisations $REALISATIONS) and in"
-    echo "runs of their own (10 realisations each), D over later windows, the local slope of log MSD"
+    echo "runs of their own ($(echo $LONG_REALISATIONS | wc -w) realisations each), D over later windows, the local slope of log MSD"
     echo "against log t (1 for MSD = 4 D t), and the velocity autocorrelation C(t): a 2D long-time tail"
     echo "C ∝ 1/t would make the Green-Kubo D(t) = ½∫C grow as log t.  \"agree\": within 2 SE."
     echo

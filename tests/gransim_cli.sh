@@ -129,7 +129,11 @@ refused 1 'low\.gfr.*grain 1.*outside the plates' "--init with a grain below the
 printf '# L = 4\n# columns: t id x y z vx vy vz\n0 0 1 1 0.4 0 0 0\n0 1 1000000000002 2 0.4 10 0 0\n0 2 3 3.2 0.4 0 1 0\n' >far.txt
 "$G" pack --encoding f64 -o far.gfr far.txt 2>/dev/null
 refused 1 "far\.gfr.*grain 1.*x = 1e\+12 cm.*lost to rounding" "--init with a grain at x = 1e12 cm (a step at 10 cm/s below ulp(x)/2)" "${BASE[@]}" --n 3 --init far.gfr
-refused 1 'init\.gfr.*3 grains' "--init of 3 grains for a run of 16" "${BASE[@]}" --init init.gfr
+refused 1 'init\.gfr.*3 grains' "--init of 3 grains for a run of 16" "${BASE[@]}" --init init.gfr --n 16
+"$S" "${BASE[@]}" --init init.gfr -q 2>/dev/null && [ "$(scene out.gfr n)" = 3 ]
+ok $? "--init without --n or --phi runs the grains the initial state holds (3)"
+sed 's/^# L = 4/# L = 5/' init.txt | "$G" pack -o init5.gfr 2>/dev/null
+refused 1 'init5\.gfr.*L = 5.*L = 4.*--L 5' "--init of a state for another box (L 5 in a run of L 4)" "${BASE[@]}" --init init5.gfr
 
 # ---- random placement ----------------------------------------------------------------
 # mindist L SIGMA POS.txt [SUB.txt]: the smallest grain-grain distance over
@@ -187,7 +191,7 @@ ok $? "stderr not a terminal: a progress line of its own every --progress-every 
 [ ! -s quiet.err ]
 ok $? "-q: no progress lines"
 start=$(date +%s.%N)
-timeout 60 "$S" --L 4 --substrate sub.gfr --transient 1000 --time 1000 | head -c 100 >/dev/null
+timeout 60 "$S" --L 4 --substrate sub.gfr --transient 1000 --time 1000 -q | head -c 100 >/dev/null
 st=("${PIPESTATUS[@]}")
 took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 # (without the check the run would take an hour: 60 s is a hang guard)

@@ -104,6 +104,28 @@ static void finish_writer(gf_writer *w, gt_output *out)
 
 /* ---- info -------------------------------------------------------------- */
 
+/* A checkpoint file (gransim --checkpoint) holds no frames: say where its
+ * checkpoints are, which is what one wants to know of it. */
+static void print_checkpoints(const gt_opts *o)
+{
+    gf_reader *r = gt_open_inputs(o->args, o->nargs);
+    uint32_t type;
+    const void *pl;
+    uint64_t len;
+    while (gf_reader_next_raw(r, &type, &pl, &len) == GF_OK) {
+        if (type != GF_REC_CHECKPOINT) continue;
+        double t;
+        uint64_t step;
+        gf_item it[16];
+        size_t ni = 0;
+        if (gf_reader_checkpoint(r, pl, len, &t, &step, it, 16, &ni)) continue;
+        printf("  at t = %.9g s (step %llu), %zu items:", t, (unsigned long long)step, ni);
+        for (size_t k = 0; k < ni; k++) printf(" %s", it[k].name);
+        printf("\n");
+    }
+    gf_reader_close(r);
+}
+
 static int run_info(gt_opts *o, int argc, char **argv)
 {
     (void)argc, (void)argv;
@@ -136,6 +158,7 @@ static int run_info(gt_opts *o, int argc, char **argv)
     if (frames > 1) printf(", every %.6g s", (t1 - t0) / (double)(frames - 1));
     if (frames) printf(")");
     printf("\ncheckpoints: %llu\n", (unsigned long long)st.checkpoints);
+    if (st.checkpoints && !frames && rc == GF_END) print_checkpoints(o);
     uint64_t stored = 0, raw = 0;
     printf("fields:\n");
     for (int k = 0; k < GF_NFIELDS; k++) {
@@ -288,6 +311,10 @@ static int run_dump(gt_opts *o, int argc, char **argv)
         return 0;
     }
     gf_reader_want(r, fields);
+    /* a grain the scene says is not there is refused before any output */
+    double nscene;
+    if (only >= 0 && gf_scene_get_double(gf_reader_scene(r), "n", &nscene) == GF_OK && (double)only >= nscene)
+        gt_die("--particle %ld: the stream has %.0f grains", only, nscene);
     print_header(fp, gf_reader_scene(r), "frames");
     /* "all" means every field the stream holds: known at the first frame */
     int all = !strcmp(gt_str(o, "fields"), "all");

@@ -88,7 +88,7 @@ static const gt_param params[] = {
 
 static const gt_tool tool = {"gransim", "[OPTION...] [-o OUT]",
                              "Simulate the shaken quasi-2D granular gas of the paper and write a frame stream "
-                             "(gframe(5)). Defaults are the paper's values.",
+                             "(gframe(5)). Defaults are the paper's values, but for its rough floor: give --substrate (mksubstrate).",
                              params, 1};
 
 static volatile sig_atomic_t stop_signal;
@@ -116,6 +116,7 @@ typedef struct {
     gt_output out;            /* stdout case */
     double wall0;
     uint64_t step0;
+    gs_counters c0;           /* the counters when this invocation began (a resume restores them) */
 } run;
 
 static double wall(void)
@@ -179,6 +180,8 @@ static void load_substrate(run *r, const char *path, double L, double *sigma_hs)
     if (seed) put_str(r, "substrate-seed", seed);
     gf_reader_close(rd);
 }
+
+static long init_grains(const char *path);
 
 /* Everything from the options into the model and the scene; exits 2 on an
  * impossible request. */
@@ -247,6 +250,8 @@ static void resolve(run *r, const gt_opts *o)
     long n;
     if (gt_str(o, "n")) {
         n = gt_int(o, "n", 0, (long)GF_MAX_PARTICLES);
+    } else if (gt_str(o, "init") && !gt_given(o, "phi")) {
+        n = init_grains(gt_str(o, "init")); /* as many as the initial state holds */
     } else {
         double phi = gt_num(o, "phi", 0, 1);
         n = lround(phi / cover);
@@ -447,6 +452,24 @@ static void place_random(run *r)
     free(snext);
 }
 
+/* The number of grains in the first frame of an --init stream (exits on a
+ * stream that cannot give one). */
+static long init_grains(const char *path)
+{
+    gf_reader *rd = NULL;
+    const char *paths[] = {path};
+    int rc = gf_reader_open(&rd, paths, 1);
+    if (rc) gt_die_reader(rd, rc);
+    gf_reader_want(rd, 0);
+    gf_frame f;
+    rc = gf_reader_next_frame(rd, &f);
+    if (rc == GF_END) gt_die("%s: the stream holds no frame to start from", path);
+    if (rc) gt_die_reader(rd, rc);
+    long n = f.n;
+    gf_reader_close(rd);
+    return n;
+}
+
 static void load_init(run *r, const char *path)
 {
     gf_reader *rd = NULL;
@@ -459,6 +482,15 @@ static void load_init(run *r, const char *path)
     if (rc) gt_die_reader(rd, rc);
     gs_state *s = &r->sim.s;
     if (f.n != s->n) gt_die("%s: holds %u grains, the run asks for %u (give --n %u)", path, f.n, s->n, f.n);
+    /* the state belongs to a box and grains of a size: a stream that says
+     * another would be wrapped or overlap in this one */
+    const gf_scene *sc = gf_reader_scene(rd);
+    double v;
+    if (gf_scene_get_double(sc, "L", &v) == GF_OK && fabs(v - r->sim.m.L) > 1e-12 * r->sim.m.L)
+        gt_die("%s: the state is for L = %g cm, the run has L = %g (give --L %g)", path, v, r->sim.m.L, v);
+    if (gf_scene_get_double(sc, "sigma", &v) == GF_OK && fabs(v - r->sim.m.sigma) > 1e-12 * r->sim.m.sigma)
+        gt_die("%s: the state is of grains of sigma = %g cm, the run has sigma = %g (give --sigma %g)", path, v,
+               r->sim.m.sigma, v);
     if (!(f.fields & GF_FIELD_BIT(GF_POS))) gt_die("%s: the first frame has no positions", path);
     for (uint32_t i = 0; i < f.n; i++) {
         memcpy(s->b[i].pos, &f.data[GF_POS][3 * (size_t)i], sizeof s->b[i].pos);
@@ -779,6 +811,9 @@ static uint64_t frame_step(const run *r, uint64_t k) { return r->first_step + k 
 static void report_start(const run *r)
 {
     const gs_model *m = &r->sim.m;
+    if (!r->sim.s.nsub)
+        gt_warn("no --substrate: a flat floor, on which the gas loses its horizontal motion (the paper's rough floor "
+                "is made by mksubstrate)");
     gt_warn("%u grains, %u scatterers, L = %g cm, Gamma = %.3g, dt = %.3g s, %.6g s transient + %.6g s recorded",
             r->sim.s.n, r->sim.s.nsub, m->L, m->amplitude * m->w * m->w / (m->gravity > 0 ? m->gravity : 1), m->dt,
             r->transient, r->time);
@@ -826,11 +861,22 @@ static int reader_gone(const run *r)
     return poll(&p, 1, 0) == 1 && (p.revents & (POLLERR | POLLHUP));
 }
 
+/* The summary of this invocation's work (of the steps since a resume, too:
+ * the rates and fractions must match the wall time and the counters that
+ * start from zero at every start); the largest overlaps are the run's. */
 static void report_end(const run *r, double elapsed)
 {
-    const gs_counters *c = &r->sim.c;
     const gs_model *m = &r->sim.m;
+    gs_counters d = r->sim.c, *c = &d;
+    d.steps -= r->c0.steps;
+    d.grain_steps -= r->c0.grain_steps;
+    d.grain_steps_in_contact -= r->c0.grain_steps_in_contact;
+    d.grain_steps_searched -= r->c0.grain_steps_searched;
+    d.sleeps -= r->c0.sleeps;
+    for (int k = 0; k < GS_NTYPES; k++) d.contacts[k] -= r->c0.contacts[k];
     uint64_t steps = c->steps ? c->steps : 1;
+    if (r->step0 > 0 && r->c0.steps > 0)
+        gt_warn("resumed at t = %.9g s: the figures below are of the steps since", (double)r->step0 * m->dt);
     gt_warn("%llu steps in %.2f s wall: %.1f ns per grain-step, %.4g simulated s per wall s", (unsigned long long)c->steps,
             elapsed, 1e9 * elapsed / (double)(c->grain_steps ? c->grain_steps : 1), (double)c->steps * m->dt / fmax(elapsed, 1e-9));
     for (int k = 0; k < GS_NTYPES; k++)
@@ -839,9 +885,12 @@ static void report_end(const run *r, double elapsed)
     double gs = (double)(c->grain_steps ? c->grain_steps : 1);
     gt_warn("grain-steps with a contact: %.4f %%; searched for contacts: %.3f %%",
             100.0 * (double)c->grain_steps_in_contact / gs, 100.0 * (double)c->grain_steps_searched / gs);
-    gt_warn("neighbour lists built %llu times, every %.0f steps on average; rebuilt alone: %llu pair lists, %llu scatterer lists",
-            (unsigned long long)r->sim.rebuilds, (double)c->steps / (double)(r->sim.rebuilds ? r->sim.rebuilds : 1),
-            (unsigned long long)r->sim.pair_refreshes, (unsigned long long)r->sim.scat_refreshes);
+    if (r->sim.rebuilds)
+        gt_warn("neighbour lists built %llu times, every %.0f steps on average", (unsigned long long)r->sim.rebuilds,
+                (double)c->steps / (double)r->sim.rebuilds);
+    if (r->sim.pair_refreshes || r->sim.scat_refreshes)
+        gt_warn("neighbour lists renewed one grain at a time: %llu pair lists, %llu scatterer lists",
+                (unsigned long long)r->sim.pair_refreshes, (unsigned long long)r->sim.scat_refreshes);
     if (r->sim.integrator == GS_JUMP)
         gt_warn("free flights in closed form: %llu, %.0f steps long on average", (unsigned long long)c->sleeps,
                 (double)(c->grain_steps - c->grain_steps_searched) / (double)(c->sleeps ? c->sleeps : 1));
@@ -1042,6 +1091,7 @@ int main(int argc, char **argv)
     double progress_gap = tty ? 0.5 : (!r.quiet && r.progress_every > 0 ? r.progress_every : INFINITY);
     r.wall0 = wall();
     r.step0 = s->step;
+    r.c0 = r.sim.c;
     double last_progress = r.wall0, last_poll = r.wall0;
     uint64_t next_frame = r.frame_k < r.nframes ? frame_step(&r, r.frame_k) : UINT64_MAX;
     while (next_frame == s->step && r.frame_k < r.nframes) {
