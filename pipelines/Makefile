@@ -415,9 +415,13 @@ RESULTS ?= results
 SIM_COMMIT ?= $(shell git rev-parse --short HEAD 2>/dev/null)
 results: compare
 	sh results.sh "$(RESULTS)" "$(PRESET)" "$(SIM_COMMIT)" "$(COMPARE)" "contact=$(OUT_CONTACT)" "centre=$(OUT_CENTRE)"
+# one law's results alone (PLATE_FRICTION, OUT), while the other's sweep runs
+results-law:
+	$(MAKE) REPORT=$(abspath $(OUT))/REPORT.md all
+	sh results.sh "$(RESULTS)" "$(PRESET)" "$(SIM_COMMIT)" - "$(PLATE_FRICTION)=$(abspath $(OUT))"
 
 comma := ,
-.PHONY: all runs jobs report compare compare-only results clean
+.PHONY: all runs jobs report compare compare-only results results-law clean
 
 runs: $(RUN_FILES)
 

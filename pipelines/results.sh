@@ -8,6 +8,9 @@
 #
 #   sh results.sh RESULTS PRESET SIM_COMMIT COMPARE LAW=OUT [LAW=OUT ...]
 #
+# COMPARE "-" copies the laws given and no comparison (`make results-law`:
+# one law's sweep finished before the other's).
+#
 # RESULTS/PRESET/ (contact law) and RESULTS/PRESET-LAW/ get one law each;
 # RESULTS/REPORT.md and RESULTS/compare/ the comparison for the paper preset
 # (RESULTS/PRESET-REPORT.md and RESULTS/PRESET-compare/ for another).  A
@@ -61,6 +64,7 @@ for a in "$@"; do
     echo "results.sh: $dest"
 done
 
+[ "$compare" = - ] && exit 0
 if [ "$preset" = paper ]; then rep=$res/REPORT.md cmp=$res/compare; else rep=$res/$preset-REPORT.md cmp=$res/$preset-compare; fi
 rm -rf "$cmp.tmp"
 mkdir -p "$cmp.tmp"
