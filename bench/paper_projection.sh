@@ -10,7 +10,10 @@
 # 1 s after placement gives the cost per grain-step c; the intermediate phi
 # take c interpolated linearly; a run costs N c steps(50 s).  Two runs at
 # once (one per core, as make -j2 runs the preset) give the throughput of
-# both cores against one (fastest of 3 rounds each).
+# both cores against one (fastest of 3 rounds each).  The two do the same
+# work (the same seed, the same bits): two seeds differ in cost by up to 30 %
+# over 1 s, and the pair's wall time is its slower run's, which made
+# earlier benches read 1.41-1.53x where the cores give 1.95-2.0x.
 set -eu
 BIN=$1
 D=$2
@@ -36,14 +39,15 @@ awk -v steps="$(awk 'BEGIN { printf "%.0f", 50 / (7.1e-5 / 100) }')" '
     END { printf "paper preset projected: %.0f core-seconds = %.1f h on one core, %.1f h on two (300 runs of 50 s)\n",
                  tot, tot / 3600, tot / 7200 }' "$D/proj.txt"
 # two realisations at once, against one alone: 3 rounds in turn, the
-# fastest of each kept (the machine is shared)
+# fastest of each kept (the machine is shared); the same seed, so the same
+# work, in each
 : > "$D/two.txt"
 for round in 1 2 3; do
     t0=$(date +%s.%N)
     "$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 7 -q -o /dev/null
     t1=$(date +%s.%N)
     "$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 7 -q -o /dev/null &
-    "$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 8 -q -o /dev/null &
+    "$BIN/gransim" --substrate "$D/sub.gfr" --n 252 --transient 1 --time 0 --every 0.01 --seed 7 -q -o /dev/null &
     wait
     t2=$(date +%s.%N)
     echo "$t0 $t1 $t2" >> "$D/two.txt"

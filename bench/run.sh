@@ -168,6 +168,8 @@ echo " pair lists/g: pair lists renewed for one grain, per grain)"
 echo
 echo "== simulator: the paper preset projected, and two realisations at once"
 sh "$HERE/paper_projection.sh" "$BIN" "$D/proj"
+echo "-- what two programs at once share (bench/two_cores.sh)"
+sh "$HERE/two_cores.sh" "$BIN" "$BB" "$D/two"
 
 echo
 echo "== analysis tools against decompression alone and MDAnalysis (each makes its trajectory once)"
