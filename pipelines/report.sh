@@ -14,7 +14,22 @@
 set -eu
 : "${PRESET:?}" "${L:?}" "${REALISATIONS:?}" "${TRANSIENT:?}" "${TIME:?}" "${NS:?}" "${GAMMAS:?}" "${ENS:?}"
 : "${SIGMA:=0.44}" "${FIT_FROM:?}" "${FIT_TO:?}" "${TAIL_RANGES:=}" "${LONG_POINTS:=}" "${BIG_POINTS:=}"
-: "${EINSTEIN_FITS:=}" "${LONG_TIME:=}" "${BIG_L:=}" "${PHI_MID_N:=}" "${LONG_REALISATIONS:=}"
+: "${EINSTEIN_FITS:=}" "${LONG_TIME:=}" "${BIG_L:=}" "${PHI_MID_N:=}" "${LONG_REALISATIONS:=}" "${BIG_NS:=}"
+
+# std_point P: the standard point a check's point is compared with: a long
+# run's (G-e-n-tT) is G-e-n; the larger box's (G-e-n-LX) has N scaled with
+# the area, so its standard point takes the N of NS at the place its N has
+# in BIG_NS (the same phi)
+std_point() {
+    case $1 in
+    *-t*) echo "${1%-t*}" ;;
+    *-L*)
+        core=${1%-L*}
+        echo "${core%-n*}-n$(echo "$NS" | awk -v big="$BIG_NS" -v n="${core##*-n}" '{ k = split(big, b, " "); for (i = 1; i <= k; i++) if (b[i] == n) print $i }')"
+        ;;
+    *) echo "$1" ;;
+    esac
+}
 [ $# -ge 1 ] || { echo "report.sh: give LAW=OUT for each sweep" >&2; exit 2; }
 LAWS="" NL=0
 for a in "$@"; do
@@ -348,10 +363,10 @@ while [ $i -le $NL ]; do
     done
     for p in $BIG_POINTS; do
         [ -s "$T/rdf-$p.txt" ] || continue
-        base=${p%-L*}
+        base=$(std_point $p)
         set -- $(tailmean $base) $(tailmean $p)
         echo
-        echo "The same in the larger box ($p, twice the area and N): $(printf '%+.4f ± %.4f (box: %+.4f)' $4 $5 $6) against $(printf '%+.4f ± %.4f (box: %+.4f)' $1 $2 $3) at L = $L cm."
+        echo "The same in the larger box ($p, twice the area and N): $(printf '%+.4f ± %.4f (box: %+.4f)' $4 $5 $6) against $(printf '%+.4f ± %.4f (box: %+.4f)' $1 $2 $3) for $base at L = $L cm."
     done
     echo
     i=$((i + 1))
@@ -377,7 +392,7 @@ if [ -n "$LONG_POINTS$BIG_POINTS" ]; then
         echo "|---|---|---|---|---|---|---|---|---|"
         for p in $LONG_POINTS $BIG_POINTS; do
             [ -s "$T/D-$p.txt" ] || continue
-            case $p in *-t*) base=${p%-t*} ;; *) base=${p%-L*} ;; esac
+            base=$(std_point $p)
             set -- $(D $base) $(D $p)
             agree=$(awk -v a=$1 -v sa=$2 -v b=$3 -v sb=$4 'BEGIN { d = a - b; print (d * d <= 4 * (sa * sa + sb * sb)) }')
             later=""
@@ -401,7 +416,7 @@ if [ -n "$LONG_POINTS$BIG_POINTS" ]; then
                       for (i = 1; i <= n; i++) if (t[i] >= 1 && e[i] > 0) { q = (c[i] < 0 ? -c[i] : c[i]) / e[i]; if (q > m) m = q }
                       printf "0 within 2 SE from %.3g s on; beyond 1 s at most %.1f SE", z, m }' "$T/vacf-$p.txt")
             set -- $(D $base) $(D $p)
-            echo "| $p | $(pm $1 $2) | $(pm $3 $4) | $(yes_no $agree) | ${later# } | $sl | $vac | $zero | $gk |"
+            echo "| $p (against $base) | $(pm $1 $2) | $(pm $3 $4) | $(yes_no $agree) | ${later# } | $sl | $vac | $zero | $gk |"
         done
         echo
         i=$((i + 1))

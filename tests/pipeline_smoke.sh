@@ -21,6 +21,11 @@ for k in 1 5 9; do
 done
 grep -q '^| 1 |' "$tmp/REPORT.md" && grep -q '^| 11c |' "$tmp/REPORT.md" && grep -q '^## The Einstein law' "$tmp/REPORT.md"
 ok $? "the report covers the findings 1 to 11 and the Einstein law's checks"
+# the larger box (BIG_NS, N twice NS's at the same phi) is compared with the
+# standard point at the same phi, not the one of the same N
+grep -q '^| G[0-9.]*-e0.36-n20-L5.66 (against G[0-9.]*-e0.36-n10) |' "$tmp/REPORT.md" &&
+    grep -q 'for G[0-9.]*-e0.36-n10 at L = 4 cm' "$tmp/REPORT.md"
+ok $? "the larger box is compared with the standard point of the same φ (N 20 at L 5.66 with N 10 at L 4)"
 [ -z "$($M -n all 2>/dev/null)" ]
 ok $? "a second make has nothing to do"
 plan=$($M -n RDF_OPTS="--bin 0.05" 2>/dev/null)
