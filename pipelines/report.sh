@@ -382,6 +382,9 @@ if [ -n "$LONG_POINTS$BIG_POINTS" ]; then
     echo "runs of their own ($(echo $LONG_REALISATIONS | wc -w) realisations each), D over later windows, the local slope of log MSD"
     echo "against log t (1 for MSD = 4 D t), and the velocity autocorrelation C(t): a 2D long-time tail"
     echo "C ∝ 1/t would make the Green-Kubo D(t) = ½∫C grow as log t.  \"agree\": within 2 SE."
+    echo "The Green-Kubo integral is taken by trapezoids over the frames, h apart: where C falls within"
+    echo "one frame (C(h)/C(0) is in the last column) it comes out too high, by 10 % when C(h)/C(0) is"
+    echo "1/3 (msd(1), --vacf): the MSD's D is the one to compare."
     echo
     i=1
     while [ $i -le $NL ]; do
@@ -408,7 +411,8 @@ if [ -n "$LONG_POINTS$BIG_POINTS" ]; then
                       printf "%.3f, %s", a / wa, (wb > 0 ? sprintf("%.3f", b / wb) : "-") }' "$T/msd-$p.txt")
             vac=$(awk '!/^#/ { if (!n++) c0 = $2; for (k = 1; k <= 3; k++) if (!done[k] && $1 >= tt[k] * 0.9999) { v[k] = sprintf("%.4f ± %.4f", $2 / c0, $3 / c0); done[k] = 1 } }
                 BEGIN { tt[1] = 1; tt[2] = 2; tt[3] = 5 } END { printf "%s; %s; %s", v[1], v[2], v[3] }' "$T/vacf-$p.txt")
-            gk=$(awk -v f1="$FIT_TO" '!/^#/ { if ($1 <= f1 * 1.0001) a = $5; b = $5; t = $1 } END { printf "%.3f; %.3f at %.3g s", a, b, t }' "$T/vacf-$p.txt")
+            gk=$(awk -v f1="$FIT_TO" '!/^#/ { n++; if (n == 1) c0 = $2; if (n == 2) { c1 = $2 / c0; h = $1 } if ($1 <= f1 * 1.0001) a = $5; b = $5; t = $1 }
+                END { printf "%.3f; %.3f at %.3g s (C(h)/C(0) %.2f, h %.2g s)", a, b, t, c1, h }' "$T/vacf-$p.txt")
             # from when on C is within 2 SE of 0 at every lag (no tail the
             # runs can see), and the largest |C|/SE beyond 1 s
             zero=$(awk '!/^#/ { n++; t[n] = $1; c[n] = $2; e[n] = $3 }
