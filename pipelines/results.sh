@@ -14,7 +14,7 @@
 # RESULTS/PRESET/ (contact law) and RESULTS/PRESET-LAW/ get one law each;
 # RESULTS/REPORT.md and RESULTS/compare/ the comparison for the paper preset
 # (RESULTS/PRESET-REPORT.md and RESULTS/PRESET-compare/ for another).  A
-# notes file notes/PRESET.md, written by hand, is appended to the
+# notes file notes/$preset.md, written by hand, is appended to the
 # comparison's report.  Each folder is built beside its place and swapped in.
 set -eu
 res=$1 preset=$2 sim_commit=$3 compare=$4
