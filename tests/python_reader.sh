@@ -86,6 +86,10 @@ ok $? "a run resumed into a second file: part1.gfr (to t = $t1) and part2.gfr (f
 "$G" cat --to 0.152 -o piece1.gfr quant.gfr && "$G" cat --from 0.152 --to 0.302 -o piece2.gfr quant.gfr &&
     "$G" cat --from 0.302 -o piece3.gfr quant.gfr
 ok $? "gframe cat cuts the run into three pieces"
+# A finished run extended into a second file: its scene records the longer
+# time, and readers join the two (gframe(5))
+cp ck ck-ext && "$S" --resume ck-ext --time 0.7 -o ext.gfr -q 2>/dev/null && "$G" verify quant.gfr ext.gfr >/dev/null 2>&1
+ok $? "a finished run extended to 0.7 s into ext.gfr; gframe verify reads quant.gfr ext.gfr as one trajectory"
 GOLDEN=$TOP/tests/data/v1.0.gfr
 
 # ---- the same frames as gframe dump ------------------------------------------------
@@ -95,6 +99,7 @@ done
 check "the golden v1.0 stream equals gframe dump's" check_dump.py "$G" "$GOLDEN"
 check "a resumed run in two files, as one trajectory" check_dump.py "$G" part1.gfr part2.gfr
 check "three pieces cut by gframe cat, as one trajectory" check_dump.py "$G" piece1.gfr piece2.gfr piece3.gfr
+check "a run extended into a second file (scenes differing only in time), as one trajectory" check_dump.py "$G" quant.gfr ext.gfr
 for fields in pos vel omega pos,omega vel,omega; do
     check "--fields $fields of quant.gfr, as gframe dump --fields $fields" check_dump.py "$G" --fields $fields quant.gfr
 done

@@ -77,14 +77,20 @@ def parse_scene_text(text):
     return scene, history
 
 
-def first_difference(a, b):
+def first_difference(a, b, skip=()):
     """The first key whose value differs between two scenes (a's keys in
     order, then b's), or None when they hold the same parameters; the key
-    the C reader names when files do not belong together."""
+    the C reader names when files do not belong together.  Keys in skip are
+    not compared."""
     for key, value in a.items():
-        if dict.get(b, key) != value:
+        if key not in skip and dict.get(b, key) != value:
             return key
     for key in b:
-        if not dict.__contains__(a, key):
+        if key not in skip and not dict.__contains__(a, key):
             return key
     return None
+
+
+# an extended run's continuation records a longer time (gframe(5)): files
+# whose scenes differ only in it are one trajectory, as for the C reader
+RUN_LENGTH = ("time",)

@@ -31,7 +31,7 @@ from .layout import (CHECKPOINT, END, END_PAYLOAD, END_PAYLOAD_LEN, END_RECORD_L
                      FRAME_PREFIX, FRAME_PREFIX_LEN, HEADER_LEN, INDEX, INDEX_ENTRY_LEN, MAGIC,
                      MAX_SCENE_TEXT, MAX_SUBSTRATE, READ_CHUNK, RECORD_HEADER_LEN, SCENE, SUBSTRATE,
                      VERSION_MAJOR, inflatable, inflate, parse_record_header)
-from .scene import first_difference, parse_scene_text
+from .scene import RUN_LENGTH, first_difference, parse_scene_text
 
 INDEX_DTYPE = np.dtype([("offset", "<u8"), ("time", "<f8"), ("step", "<u8"), ("flags", "<u4"), ("record", "<u4")])
 
@@ -77,7 +77,7 @@ class StreamFile:
                 raise Damage("format", "first record is not a scene")
             self.scene, self.history = _parse_scene(payload)
             if first is not None:
-                key = first_difference(first.scene, self.scene)
+                key = first_difference(first.scene, self.scene, RUN_LENGTH)
                 if key is not None:
                     raise Damage("sequence", "scene parameter '%s' differs from the first file's" % key)
             self._look_for_substrate(first)
