@@ -76,8 +76,9 @@ refused 1 'sub\.gfr.*L = 4.*L = 5' "--L 5 with a substrate made for L = 4" "${BA
 refused 1 'no-such-substrate\.gfr' "--substrate of a file that does not exist" "${BASE[@]}" --substrate no-such-substrate.gfr
 
 # ---- contacts -------------------------------------------------------------------
-refused 2 'restitution|en' "--en 0" "${BASE[@]}" --en 0
-refused 2 '--en' "--en 1.5" "${BASE[@]}" --en 1.5
+refused 2 "--en': 0 is out of range \\(0, 1\\]" "--en 0" "${BASE[@]}" --en 0
+refused 2 "--en': 1.5 is out of range \\(0, 1\\]" "--en 1.5 (the same range as for 0)" "${BASE[@]}" --en 1.5
+refused 2 "--en-scatterer': 0 is out of range \\(0, 1\\]" "--en-scatterer 0" "${BASE[@]}" --en-scatterer 0
 refused 2 '--en' "--en -1" "${BASE[@]}" --en -1
 refused 2 "--en.*abc.*not a number" "--en abc" "${BASE[@]}" --en abc
 refused 2 '--en-plate' "--en-plate 2" "${BASE[@]}" --en-plate 2

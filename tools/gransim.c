@@ -143,6 +143,17 @@ static double opt_or(const gt_opts *o, const char *key, double fallback, double 
     return gt_str(o, key) ? gt_num(o, key, lo, hi) : fallback;
 }
 
+/* A restitution coefficient, in (0, 1]: e_n = 0 has no finite spring
+ * constant (ln e_n); the fallback when the option is not given and has no
+ * default of its own. */
+static double restitution(const gt_opts *o, const char *key, double fallback)
+{
+    if (!gt_str(o, key)) return fallback;
+    double e = gt_num(o, key, -INFINITY, INFINITY);
+    if (!(e > 0 && e <= 1)) gt_usage("option '--%s': %s is out of range (0, 1]", key, gt_str(o, key));
+    return e;
+}
+
 static void put_num(run *r, const char *key, double v)
 {
     if (gf_scene_set_double(r->scene, key, v)) gt_die("out of memory");
@@ -212,8 +223,7 @@ static void resolve(run *r, const gt_opts *o)
         m->amplitude = w > 0 ? G * m->gravity / (w * w) : 0;
     }
     double Gamma = m->gravity > 0 ? w * w * m->amplitude / m->gravity : 0;
-    double en = gt_num(o, "en", 0, 1), enh = opt_or(o, "en-scatterer", en, 0, 1), enp = gt_num(o, "en-plate", 0, 1);
-    if (!(en > 0) || !(enh > 0) || !(enp > 0)) gt_usage("restitution coefficients must lie in (0, 1]");
+    double en = restitution(o, "en", NAN), enh = restitution(o, "en-scatterer", en), enp = restitution(o, "en-plate", NAN);
     const char *rest = gt_str(o, "restitution");
     int real = !strcmp(rest, "real");
     if (!real && strcmp(rest, "nominal")) gt_usage("--restitution: 'nominal' or 'real', not '%s'", rest);
