@@ -39,10 +39,11 @@ ok $? "velocities flipping every frame: VACF(m) = (-1)^m x 12.5 at m = 0 .. 10"
 "$BIN/msd" --vacf --max-lag 0.5 run.gfr >fft.vacf 2>/dev/null && "$BIN/msd" --vacf --direct --max-lag 0.5 run.gfr >direct.vacf 2>/dev/null
 s=$?
 paste <(grep -v '^#' fft.vacf) <(grep -v '^#' direct.vacf) |
-    awk -v s=$s '{ n++; if (n == 1) c0 = $2; d = $2 - $7; if (d < 0) d = -d; if (d > 1e-12 * c0) bad++ } END { exit !(s == 0 && n == 50 && !bad) }'
-# (lags 0 .. 0.49 s: 0.5 s is just past 49 frames of 0.01000035 s; the
-# tolerance: FFT rounding of sums of 101 products, relative to VACF(0))
-ok $? "a run of 16 grains: the FFT VACF equals the direct sum at 50 lags (within 1e-12 of VACF(0); status $s)"
+    awk -v s=$s '{ n++; if (n == 1) c0 = $2; d = $2 - $7; if (d < 0) d = -d; if (d > 1e-12 * c0) bad++ } END { exit !(s == 0 && n == 51 && !bad) }'
+# (lags 0 .. 0.5 s: the lag named 0.5 s, 50 frames, is stored as 0.5000175 s
+# and taken, as a window's bound takes the frame it names; the tolerance:
+# FFT rounding of sums of 101 products, relative to VACF(0))
+ok $? "a run of 16 grains: the FFT VACF equals the direct sum at 51 lags (within 1e-12 of VACF(0); status $s)"
 tg=$("$BIN/vdf" run.gfr 2>/dev/null | awk '/^# Tg:/ { print $3 }')
 c0=$(awk '!/^#/ { print $2; exit }' fft.vacf)
 awk -v a="$c0" -v b="$tg" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d <= 1e-12 * b) }'

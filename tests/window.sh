@@ -12,7 +12,7 @@
 . "$(dirname "$0")/tap.bash"
 TOP=$(cd "$(dirname "$0")/.." && pwd)
 tap_bin
-for t in gransim mksubstrate gframe msd vdf rdf; do tap_need "$BIN/$t"; done
+for t in gransim mksubstrate gframe msd vdf rdf fitdiff; do tap_need "$BIN/$t"; done
 tap_tmp window
 G=$BIN/gframe
 
@@ -49,6 +49,22 @@ for tool in msd vdf rdf; do
     [ "$k" = 101 ]
     ok $? "$tool --from 2.5 --to 3.5 uses the 101 frames named 2.5 .. 3.5 s (got $k)"
 done
+# --max-lag names a lag as a bound names a frame: the lag named 1.5 s
+# (150 frames of --every 0.01) is stored as 1.50005 s, and is taken
+last=$("$BIN/msd" --max-lag 1.5 p.gfr 2>/dev/null | awk '!/^#/ { n++; t = $1 } END { print n, t }')
+[ "${last% *}" = 150 ]
+ok $? "msd --max-lag 1.5 gives the 150 lags to the one named 1.5 s (got: count, last lag $last)"
+last=$("$BIN/msd" --max-lag 1 q.gfr 2>/dev/null | awk '!/^#/ { n++ } END { print n }')
+[ "$last" = 50 ]
+ok $? "with --every 0.02, msd --max-lag 1 gives 50 lags (got $last)"
+"$BIN/msd" --max-lag 1.5 -o m15.txt p.gfr 2>/dev/null
+"$BIN/fitdiff" --from 0.5 --to 1.5 -o /dev/null m15.txt 2>fd1.err
+! grep -q 'reaches past' fd1.err
+ok $? "fitdiff --to 1.5 on that table fits to its last lag with no note"
+"$BIN/fitdiff" --from 0.5 --to 3 -o /dev/null m15.txt 2>fd2.err
+s=$?
+[ $s -eq 0 ] && grep -q '^fitdiff: note: the window \[0.5, 3\] s reaches past the lags of m15.txt' fd2.err
+ok $? "fitdiff --to 3 on a table that ends at 1.5 s fits what there is and says so (status $s: $(grep -m1 'reaches' fd2.err))"
 # a window between two frames is still empty, and a bound beyond half a
 # step of every named time does not take the next frame
 k=$(nframes --from 2.503 --to 2.507 p.gfr)

@@ -320,6 +320,13 @@ int main(int argc, char **argv)
     if (n < MIN_POINTS)
         gt_die("the window [%g, %g] s holds %zu point%s of %s: a fit needs at least %d", have_from ? from : cell(&tb[0], 0, 0),
                have_to ? to : cell(&tb[0], tb[0].rows - 1, 0), n, n == 1 ? "" : "s", tb[0].name, MIN_POINTS);
+    /* a window that reaches past the table is cut to it: say so (a table
+     * from a shorter run than the window assumes), allowing half a lag */
+    double lag0 = cell(&tb[0], r0, 0), lag1 = cell(&tb[0], r1 - 1, 0);
+    double half_lag = 0.5 * (cell(&tb[0], r0 + 1, 0) - lag0);
+    if ((have_to && r1 == tb[0].rows && lag1 < to - half_lag) || (have_from && r0 == 0 && lag0 > from + half_lag))
+        gt_warn("note: the window [%g, %g] s reaches past the lags of %s (%g to %g s): fitted over [%g, %g] s",
+                from, to, tb[0].name, cell(&tb[0], 0, 0), cell(&tb[0], tb[0].rows - 1, 0), lag0, lag1);
     /* the realisations must have the same lags over the window: start[k]
      * is the window's first row in table k */
     size_t *start = calloc((size_t)R, sizeof *start);

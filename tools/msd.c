@@ -172,13 +172,22 @@ static void spacing_add(spacing *s, double t)
 
 static double spacing_dt(const spacing *s) { return s->T > 1 ? (s->prev - s->t0) / (double)(s->T - 1) : NAN; }
 
-/* Lags wanted, in frames, for T frames at interval dt. */
-static long lag_limit(const config *c, long T, double dt, const char *name)
+/* The interval the run named its frames by (gt_window: --every 0.01 is
+ * stored 0.0100004 s apart at the paper's dt), times the window's stride;
+ * the stored interval dt when the stream does not say. */
+static double named_interval(const gt_window *w, double dt)
+{
+    return w->named && w->interval > 0 ? w->interval * (double)w->every : dt;
+}
+
+/* Lags wanted, in frames, for T frames at interval dt, named nominal apart:
+ * --max-lag 1.5 takes the lag named 1.5 s, like a window's bound. */
+static long lag_limit(const config *c, long T, double dt, double nominal, const char *name)
 {
     if (T < 2) gt_die("%s: the window holds %ld frame%s: the MSD needs at least 2 frames", name, T, T == 1 ? "" : "s");
     long M;
     if (c->have_maxlag) {
-        double m = floor(c->maxlag / dt * (1 + 1e-9));
+        double m = floor(c->maxlag / nominal * (1 + 1e-9));
         if (m < 1)
             gt_die("%s: --max-lag %g s is shorter than the frame interval %.9g s: no lag to compute", name, c->maxlag,
                    dt);
@@ -418,7 +427,7 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
     res->t0 = sp.t0;
     res->t1 = sp.prev;
     res->maxdev = sp.maxdev;
-    long M = lag_limit(c, T, res->dt, name);
+    long M = lag_limit(c, T, res->dt, named_interval(&win, res->dt), name);
     res->bytes = (double)T * n * 2 * sizeof(double);
     if (res->bytes > GB)
         gt_warn("note: %s: the positions of %ld frames x %u grains x 2 doubles take %.2f GB (msd --stream needs "
@@ -582,7 +591,7 @@ static void run_stream(const config *c, const gt_group *g, const gt_opts *o, res
     res->t0 = sp.t0;
     res->t1 = sp.prev;
     res->maxdev = sp.maxdev;
-    long M = lag_limit(c, T, res->dt, name);
+    long M = lag_limit(c, T, res->dt, named_interval(&win, res->dt), name);
     /* the lags computed and wanted */
     long nlag = 0;
     for (int l = 0; l < s.nlev; l++)
