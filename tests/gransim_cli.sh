@@ -63,6 +63,22 @@ refused() {
     [ $s -ne "$want" ] && diag err.txt
 }
 
+# ---- a hand-made initial state that overlaps ---------------------------------
+awk 'BEGIN { print "# L = 4"; print "# sigma = 0.44"; print "# columns: t id x y z vx vy vz"
+             print 0, 0, 1, 1, 0.5, 0, 0, 0; print 0, 1, 1.43, 1, 0.5, 0, 0, 0; print 0, 2, 3, 3, 0.5, 0, 0, 0 }' >ov.txt
+awk 'BEGIN { print "# L = 4"; print "# sigma = 0.44"; print "# columns: t id x y z vx vy vz"
+             print 0, 0, 1, 1, 0.5, 0, 0, 0; print 0, 1, 1.5, 1, 0.5, 0, 0, 0; print 0, 2, 3, 3, 0.5, 0, 0, 0 }' >apart.txt
+"$BIN/gframe" pack -o ov.gfr ov.txt && "$BIN/gframe" pack -o apart.gfr apart.txt
+"$S" --init ov.gfr --L 4 --transient 0 --time 0.01 -q -o ov-run.gfr 2>ov.err
+s=$?
+# two grains 0.43 cm apart: an overlap of 0.01 cm = 0.0227 sigma
+[ $s -eq 0 ] && grep -q "^gransim: warning: ov.gfr: the initial state overlaps (sphere-sphere) by 0.0227 sigma" ov.err
+ok $? "--init with two grains 0.43 cm apart (0.0227 sigma into each other) warns, even with -q, and runs (status $s)"
+"$S" --init apart.gfr --L 4 --transient 0 --time 0.01 -q -o apart-run.gfr 2>apart.err
+s=$?
+[ $s -eq 0 ] && ! grep -q "overlaps" apart.err
+ok $? "--init with grains apart gives no overlap warning (status $s)"
+
 # ---- the scene ------------------------------------------------------------------
 refused 2 'cannot lie flat|0\.9069' "--phi 0.95 (beyond close packing)" "${BASE[@]}" --phi 0.95
 start=$(date +%s)

@@ -480,6 +480,24 @@ static long init_grains(const char *path)
     return n;
 }
 
+/* Overlaps in the first step beyond this fraction of sigma are not a
+ * resting contact (at the paper's stiffness a grain at rest on three
+ * scatterers overlaps them by about 1e-4 sigma) but grains placed into each
+ * other: their stored elastic energy is released in the first contact time. */
+#define INIT_OVERLAP_WARN 0.01
+
+static void initial_overlaps(const run *r, const char *path)
+{
+    const gs_model *m = &r->sim.m;
+    for (int k = 0; k < GS_NTYPES; k++) {
+        double xi = r->sim.c.max_overlap[k] / m->sigma;
+        if (xi > INIT_OVERLAP_WARN)
+            gt_warn("warning: %s: the initial state overlaps (%s) by %.3g sigma: the grains start with elastic "
+                    "energy, released at once (a run stops past --max-overlap %g)",
+                    path, type_name[k], xi, r->sim.max_overlap_frac);
+    }
+}
+
 static void load_init(run *r, const char *path)
 {
     gf_reader *rd = NULL;
@@ -1108,8 +1126,16 @@ int main(int argc, char **argv)
         write_frame(&r);
         next_frame = r.frame_k < r.nframes ? frame_step(&r, r.frame_k) : UINT64_MAX;
     }
+    /* a hand-made initial state may put grains into each other or into the
+     * scatterers: the first step's overlaps say so (the guard stops a run only
+     * past --max-overlap) */
+    int check_init = gt_str(&o, "init") && r.step0 == 0;
     while (s->step < r.step_end) {
         if (gs_sim_step(&r.sim)) fail_report(&r);
+        if (check_init) {
+            check_init = 0;
+            initial_overlaps(&r, gt_str(&o, "init"));
+        }
         while (s->step == next_frame && r.frame_k < r.nframes) {
             write_frame(&r);
             next_frame = r.frame_k < r.nframes ? frame_step(&r, r.frame_k) : UINT64_MAX;
