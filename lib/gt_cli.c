@@ -86,8 +86,10 @@ void gt_help(const gt_tool *t, FILE *f)
         else
             snprintf(lhs, sizeof lhs, "      --%s%s", p->key, arg);
         fprintf(f, "%-28s %s", lhs, p->help);
-        if (p->unit && *p->unit) fprintf(f, " [%s]", p->unit);
+        /* the default before the unit, as where the help text gives a
+         * derived default itself: "(default 16) [cm]" */
         if (p->def && p->kind != GT_FLAG) fprintf(f, " (default %s)", p->def);
+        if (p->unit && *p->unit) fprintf(f, " [%s]", p->unit);
         fputc('\n', f);
     }
     if (t->scene_option)
