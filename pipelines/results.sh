@@ -13,8 +13,8 @@
 #
 # RESULTS/PRESET/ (contact law) and RESULTS/PRESET-LAW/ get one law each;
 # RESULTS/REPORT.md and RESULTS/compare/ the comparison for the paper preset
-# (RESULTS/PRESET-REPORT.md and RESULTS/PRESET-compare/ for another).  A
-# notes file notes/$preset.md, written by hand, is appended to the
+# (for another, RESULTS/PRESET-compare/ with its report inside).  The notes
+# file of the preset in notes/, written by hand, is appended to the
 # comparison's report.  Each folder is built beside its place and swapped in.
 set -eu
 res=$1 preset=$2 sim_commit=$3 compare=$4
@@ -65,18 +65,19 @@ for a in "$@"; do
 done
 
 [ "$compare" = - ] && exit 0
-if [ "$preset" = paper ]; then rep=$res/REPORT.md cmp=$res/compare; else rep=$res/$preset-REPORT.md cmp=$res/$preset-compare; fi
+if [ "$preset" = paper ]; then cmp=$res/compare rep=$res/REPORT.md; else cmp=$res/$preset-compare rep=$cmp/REPORT.md; fi
+notes=$here/notes/${preset}.md
 rm -rf "$cmp.tmp"
 mkdir -p "$cmp.tmp"
 cp "$compare"/*.png "$cmp.tmp/"
 {
     cat "$compare/REPORT.md"
-    if [ -s "$here/notes/$preset.md" ]; then echo; cat "$here/notes/$preset.md"; fi
+    if [ -s "$notes" ]; then echo; cat "$notes"; fi
     echo
     echo "---"
     echo "Made from the simulator at commit $sim_commit, analysed by commit $commit$dirty on $now;"
     echo "side-by-side figures in \`$(basename "$cmp")/\`, each law's figures, tables and report in its own folder (STAMP says what made it)."
-} >"$rep.tmp"
+} >"$cmp.tmp/REPORT.md"
 swap_in "$cmp.tmp" "$cmp"
-mv "$rep.tmp" "$rep"
+[ "$rep" = "$cmp/REPORT.md" ] || mv "$cmp/REPORT.md" "$rep"
 echo "results.sh: $rep, $cmp"

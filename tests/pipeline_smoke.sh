@@ -51,13 +51,13 @@ ok $? "make compare runs the centre law's sweep and puts both laws in one findin
 before=$(git -C "$TOP" status --porcelain 2>/dev/null)
 $M OUT_CONTACT="$tmp/out" OUT_CENTRE="$tmp/centre" COMPARE="$tmp/compare" RESULTS="$tmp/results" SIM_COMMIT=test results >"$tmp/res.log" 2>&1
 s=$?
-[ $s -eq 0 ] && [ -s "$tmp/results/smoke-REPORT.md" ] && [ -s "$tmp/results/smoke/STAMP" ] && [ -s "$tmp/results/smoke-centre/figs/fig5.png" ] &&
+[ $s -eq 0 ] && [ -s "$tmp/results/smoke-compare/REPORT.md" ] && [ -s "$tmp/results/smoke/STAMP" ] && [ -s "$tmp/results/smoke-centre/figs/fig5.png" ] &&
     grep -q '^simulator built from commit: test' "$tmp/results/smoke-centre/STAMP" && ! ls "$tmp"/results/smoke/tables/msd-*-r1.txt >/dev/null 2>&1
 ok $? "make results copies both laws' figures, tables, reports and stamps, not each realisation's MSD (status $s)"
 $M PLATE_FRICTION=centre OUT="$tmp/centre" RESULTS="$tmp/results1" SIM_COMMIT=test results-law >"$tmp/res1.log" 2>&1
 s=$?
 [ $s -eq 0 ] && [ -s "$tmp/results1/smoke-centre/STAMP" ] && [ -s "$tmp/results1/smoke-centre/REPORT.md" ] &&
-    grep -q '^plate friction: centre' "$tmp/results1/smoke-centre/STAMP" && [ ! -e "$tmp/results1/smoke" ] && [ ! -e "$tmp/results1/smoke-REPORT.md" ]
+    grep -q '^plate friction: centre' "$tmp/results1/smoke-centre/STAMP" && [ ! -e "$tmp/results1/smoke" ] && [ ! -e "$tmp/results1/smoke-compare" ]
 ok $? "make results-law copies one law's results alone, without a comparison (status $s)"
 # no target rewrites a tracked file: make all with the default OUT and
 # REPORT (pipelines/out/smoke, ignored by git; made a link to the sweep
