@@ -5,6 +5,7 @@
 #   make -C pipelines runs                          the trajectories alone
 #   make -C pipelines jobs                          the simulation job list, one command a line
 #   make -C pipelines report                        OUT/REPORT.md from the data
+#   make -C pipelines help                          this summary
 #
 # Targets are real files under out/PRESET/ (out/PRESET-centre/ for the centre
 # law of plate friction): substrates, trajectories, analysis tables, figures,
@@ -20,7 +21,20 @@
 # `make` alone builds everything (the run rules below come first)
 .DEFAULT_GOAL := all
 PRESET ?= quick
+# a preset is a file presets/PRESET.mk: refused before anything is made
+PRESETS := $(patsubst presets/%.mk,%,$(wildcard presets/*.mk))
+ifeq ($(filter $(PRESET),$(PRESETS)),)
+$(error PRESET='$(PRESET)': no such preset (presets: $(PRESETS)))
+endif
 include presets/$(PRESET).mk
+# where make results copies to (the tracked folder); the smoke preset's
+# numbers mean nothing, so they go there only by name
+RESULTS ?= results
+ifeq ($(PRESET)|$(RESULTS),smoke|results)
+ifneq ($(filter results results-law,$(MAKECMDGOALS)),)
+$(error PRESET=smoke tests the pipeline and makes no results: give RESULTS=DIR to copy them elsewhere)
+endif
+endif
 BIN ?= $(abspath ../build/bin)
 # the simulator and the substrate generator apart from the analysis tools, so
 # that stored trajectories can be analysed by newer tools without rerunning
@@ -31,6 +45,14 @@ MKSUBSTRATE ?= $(BIN)/mksubstrate
 CHECKPOINT_EVERY ?= 1
 # which velocity the plates' friction acts on (gransim --plate-friction)
 PLATE_FRICTION ?= contact
+# gransim takes the American spelling too; one spelling here, so that a
+# sweep has one folder (a second would rerun hours of simulation)
+ifeq ($(PLATE_FRICTION),center)
+override PLATE_FRICTION := centre
+endif
+ifeq ($(filter $(PLATE_FRICTION),contact centre),)
+$(error PLATE_FRICTION='$(PLATE_FRICTION)': 'contact' or 'centre')
+endif
 ifeq ($(PLATE_FRICTION),contact)
 OUT ?= out/$(PRESET)
 else
@@ -56,8 +78,19 @@ FIG6_ENS := 0.66 1.0
 MC0_ENS := 0.36 $(FIG6_ENS)
 
 # ---- change detection: files whose content, not mtime, is what matters ---
-# write_if_changed FILE,TEXT: rewrite FILE only when TEXT differs.
+# write_if_changed FILE,TEXT: rewrite FILE only when TEXT differs.  A dry
+# run (make -n, make help) writes nothing: a stamp it would write is made a
+# target that is always remade, so -n still lists what depends on it.
+DRY_RUN := $(findstring n,$(firstword -$(MAKEFLAGS)))$(if $(filter-out help,$(MAKECMDGOALS)),,$(filter help,$(MAKECMDGOALS)))
+ifeq ($(DRY_RUN),)
 write_if_changed = $(shell mkdir -p $(dir $(1)); printf '%s\n' '$(2)' | cmp -s - $(1) 2>/dev/null || printf '%s\n' '$(2)' > $(1))
+else
+write_if_changed = $(if $(shell printf '%s\n' '$(2)' | cmp -s - $(1) 2>/dev/null || echo changed),\
+  $(eval $(1): dry-run-changed ; @$$(DRY_NOTE)))
+DRY_NOTE = $(if $(wildcard $@),$(info make -n: $@ would change: what depends on it is remade))
+.PHONY: dry-run-changed
+dry-run-changed: ;
+endif
 SIM_STAMP := $(OUT)/stamps/gransim.sum
 SUB_STAMP := $(OUT)/stamps/mksubstrate.sum
 $(call write_if_changed,$(SIM_STAMP),$(shell cksum < $(GRANSIM) 2>/dev/null))
@@ -411,7 +444,6 @@ $(foreach k,$(COMPARE_FIGS),$(eval $(call compare_template,$(k))))
 # the reports) into the tracked folder results/, stamped with the commit and
 # the options that made it.  SIM_COMMIT names the commit the simulator was
 # built from, when the sweep ran from another checkout.
-RESULTS ?= results
 SIM_COMMIT ?= $(shell git rev-parse --short HEAD 2>/dev/null)
 results: compare
 	sh results.sh "$(RESULTS)" "$(PRESET)" "$(SIM_COMMIT)" "$(COMPARE)" "contact=$(OUT_CONTACT)" "centre=$(OUT_CENTRE)"
@@ -420,8 +452,12 @@ results-law:
 	$(MAKE) REPORT=$(abspath $(OUT))/REPORT.md all
 	sh results.sh "$(RESULTS)" "$(PRESET)" "$(SIM_COMMIT)" - "$(PLATE_FRICTION)=$(abspath $(OUT))"
 
+# the usage lines at the top of this file
+help:
+	@sed -n '3,/^$$/p' Makefile | sed -n '/^#   make/,/^#$$/p' | sed 's/^# \{0,1\}//'
+
 comma := ,
-.PHONY: all runs jobs report compare compare-only results results-law clean
+.PHONY: all runs jobs report compare compare-only results results-law help clean
 
 runs: $(RUN_FILES)
 
