@@ -21,7 +21,7 @@
 # `make` alone builds everything (the run rules below come first)
 .DEFAULT_GOAL := all
 PRESET ?= quick
-# a preset is a file presets/PRESET.mk: refused before anything is made
+# a preset is a file in presets/ (its name and .mk): refused before anything is made
 PRESETS := $(patsubst presets/%.mk,%,$(wildcard presets/*.mk))
 ifeq ($(filter $(PRESET),$(PRESETS)),)
 $(error PRESET='$(PRESET)': no such preset (presets: $(PRESETS)))
