@@ -164,10 +164,10 @@ f6c() { set -- $(tv G$GA1-e0.36-n$NMID-mc0) $(tv G$GA1-e0.66-n$NMID-mc0)
     echo "distance from the Gaussian $(pm $1 $2) (e_n 0.36) against $(pm $3 $4) (e_n 0.66)|$(above $1 $2 $3 $4)"; }
 # tails_mean POINTS...: the slopes averaged over the points (phi): "mid smid outer souter", errors combined
 tails_mean() { for p in "$@"; do slopes "$T/tails-$p.txt"; done |
-    awk '{ m += $1; vm += $2 * $2; o += $3; vo += $4 * $4; n++ } END { printf "%.3f %.3f %.3f %.3f\n", m / n, sqrt(vm) / n, o / n, sqrt(vo) / n }'; }
+    awk '{ m += $1; vm += $2 * $2; o += $3; vo += $4 * $4; n++ } END { printf "%.6f %.3g %.6f %.3g\n", m / n, sqrt(vm) / n, o / n, sqrt(vo) / n }'; }
 tails_range_mean() { r=$1; shift
     for p in "$@"; do slopes "$T/tails-$(echo $r | tr : _)-$p.txt"; done |
-    awk '{ m += $1; vm += $2 * $2; o += $3; vo += $4 * $4; n++ } END { printf "%.3f %.3f %.3f %.3f\n", m / n, sqrt(vm) / n, o / n, sqrt(vo) / n }'; }
+    awk '{ m += $1; vm += $2 * $2; o += $3; vo += $4 * $4; n++ } END { printf "%.6f %.3g %.6f %.3g\n", m / n, sqrt(vm) / n, o / n, sqrt(vo) / n }'; }
 f78() { g=$1 e=$2 pmid=$3 pout=$4
     pts=""; for n in $NS; do pts="$pts G$g-e$e-n$n"; done
     set -- $(tails_mean $pts)
@@ -181,6 +181,7 @@ f78() { g=$1 e=$2 pmid=$3 pout=$4
         mlo=$(awk -v a=$mlo -v b=$1 'BEGIN { print (b < a ? b : a) }'); mhi=$(awk -v a=$mhi -v b=$1 'BEGIN { print (b > a ? b : a) }')
         olo=$(awk -v a=$olo -v b=$3 'BEGIN { print (b < a ? b : a) }'); ohi=$(awk -v a=$ohi -v b=$3 'BEGIN { print (b > a ? b : a) }')
     done
+    mlo=$(printf '%.3f' "$mlo") mhi=$(printf '%.3f' "$mhi") olo=$(printf '%.3f' "$olo") ohi=$(printf '%.3f' "$ohi")
     echo "$main (c 0.5-1.5, 1.5-3.5; over the fit ranges tried: mid $mlo to $mhi, outer $olo to $ohi)|$([ $okm$oko = 11 ] && echo 1 || echo 0)"; }
 f9a() { k=0 txt=""
     for g in $GAMMAS; do
