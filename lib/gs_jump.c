@@ -132,6 +132,23 @@ static int cmp_u64(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Sort the step's contact keys (distinct).  A step has a few contacts (2-3
+ * on the paper's scenes), where insertion sort costs a tenth of qsort's
+ * call; a crowded step still gets qsort. */
+static void sort_keys(uint64_t *key, size_t n)
+{
+    if (n > 32) {
+        qsort(key, n, sizeof *key, cmp_u64);
+        return;
+    }
+    for (size_t a = 1; a < n; a++) {
+        uint64_t k = key[a];
+        size_t p = a;
+        while (p > 0 && key[p - 1] > k) key[p] = key[p - 1], p--;
+        key[p] = k;
+    }
+}
+
 /* The pairs of awake grains (a sleeper touches nothing), each once.  The
  * forces of those touching are summed in the order of the pair (lower
  * index, then higher: the lists are sorted), whatever the order of the
@@ -163,7 +180,7 @@ static int awake_pairs(gs_sim *s)
         }
     }
     uint64_t *key = s->cpair_key;
-    if (nc > 1) qsort(key, nc, sizeof *key, cmp_u64);
+    sort_keys(key, nc);
     for (size_t c = 0; c < nc; c++) {
         uint32_t i = (uint32_t)(key[c] >> 32);
         gs_pair(s, i, s->nb + (size_t)i * s->nb_cap + (uint32_t)key[c]);
