@@ -172,6 +172,10 @@ echo "-- what two programs at once share (bench/two_cores.sh)"
 sh "$HERE/two_cores.sh" "$BIN" "$BB" "$D/two"
 
 echo
+echo "== simulator: where a step's instructions go (callgrind; counts do not depend on the machine's load)"
+sh "$HERE/cost_breakdown.sh" "$BIN" "$D/cost"
+
+echo
 echo "== analysis tools against decompression alone and MDAnalysis (each makes its trajectory once)"
 for b in msd vdf rdf; do
     echo "-- $b"
