@@ -275,7 +275,14 @@ realisations.  "A above B" means A - B > 2 sqrt(SE_A² + SE_B²); "equal"
 means |A - B| within that.  A finding with several points (every φ, both Γ)
 holds when it holds at each.  Where the paper gives a number, we say which
 range of our fits contains it.  "yes" says the measurement shows the
-paper's finding by that criterion, "no" that it does not.
+paper's finding by that criterion, "no" that it does not.  Where the paper's
+words need a number: a "strong central peak" is P(0)/P_G(0) above 1.2 and
+1 + 2 SE (5a); "nearly Gaussian" and "the peak disappears" are P(0)/P_G(0)
+within 0.9-1.1 (5b, 6a); a tail slope "is" the paper's when some fit range
+gives it within sqrt(4 SE² + 0.05²) (7, 8); curves "coincide" when at most
+10 % of the bins in 1-4 σ differ by 2 SE (9b); a peak of g(r) is a bin 3 SE
+above the mean of the bins 0.06 σ either side (9c, 9d); the "hill" of 10 is
+a maximum between 1.1 and 1.4 σ above g(σ) by 2 SE.
 
 ## Findings
 

@@ -36,8 +36,9 @@ $M PRESET=smoke OUT="$tmp/d" help >help.txt 2>&1
 s=$?
 [ $s -eq 0 ] && grep -q 'PLATE_FRICTION=contact|centre' help.txt && [ ! -e "$tmp/d" ]
 ok $? "make help prints the usage and makes nothing (status $s)"
+touch before
 $M PRESET=smoke OUT_CONTACT="$tmp/e" OUT_CENTRE="$tmp/f" COMPARE="$tmp/g" results >out.txt 2>err.txt
 s=$?
-[ $s -eq 2 ] && grep -q 'give RESULTS=DIR' err.txt && [ ! -e "$tmp/e" ] && [ -z "$(git -C "$TOP" status --short -- pipelines/results)" ]
+[ $s -eq 2 ] && grep -q 'give RESULTS=DIR' err.txt && [ ! -e "$tmp/e" ] && [ -z "$(find "$P/results" -newer before)" ]
 ok $? "make results with the smoke preset refuses the tracked folder (status $s)"
 finish
