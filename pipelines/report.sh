@@ -162,15 +162,16 @@ f6b() { set -- $(tv G$GA1-e0.66-n$NMID-mc0) $(tv G$GA1-e0.36-n$NMID)
     echo "distance from the Gaussian $(pm $1 $2), against $(pm $3 $4) for Γ $GA1, e_n 0.36, φ $(phi $NMID) (the nearly Gaussian reference)|$(above $1 $2 $3 $4)"; }
 f6c() { set -- $(tv G$GA1-e0.36-n$NMID-mc0) $(tv G$GA1-e0.66-n$NMID-mc0)
     echo "distance from the Gaussian $(pm $1 $2) (e_n 0.36) against $(pm $3 $4) (e_n 0.66)|$(above $1 $2 $3 $4)"; }
-# tails_mean POINTS...: the slopes averaged over the points (phi): "mid smid outer souter", errors combined
-tails_mean() { for p in "$@"; do slopes "$T/tails-$p.txt"; done |
+# tails_mean PREFIX POINTS...: the slopes of the tables PREFIX-POINT.txt
+# ("tails" for the standard fit ranges, "tails-RANGE" for another) averaged
+# over the points (phi): "mid smid outer souter", errors combined
+tails_mean() { pre=$1; shift
+    for p in "$@"; do slopes "$T/$pre-$p.txt"; done |
     awk '{ m += $1; vm += $2 * $2; o += $3; vo += $4 * $4; n++ } END { printf "%.6f %.3g %.6f %.3g\n", m / n, sqrt(vm) / n, o / n, sqrt(vo) / n }'; }
-tails_range_mean() { r=$1; shift
-    for p in "$@"; do slopes "$T/tails-$(echo $r | tr : _)-$p.txt"; done |
-    awk '{ m += $1; vm += $2 * $2; o += $3; vo += $4 * $4; n++ } END { printf "%.6f %.3g %.6f %.3g\n", m / n, sqrt(vm) / n, o / n, sqrt(vo) / n }'; }
+tails_range_mean() { r=$1; shift; tails_mean "tails-$(echo "$r" | tr : _)" "$@"; }
 f78() { g=$1 e=$2 pmid=$3 pout=$4
     pts=""; for n in $NS; do pts="$pts G$g-e$e-n$n"; done
-    set -- $(tails_mean $pts)
+    set -- $(tails_mean tails $pts)
     main="mid $(pm $1 $2), outer $(pm $3 $4)"
     # the paper's number is reproduced when some fit range gives it within 2 SE
     okm=0 oko=0 mlo=9 mhi=-9 olo=9 ohi=-9
