@@ -99,11 +99,18 @@ $(O)/bench/%: bench/%.c $(wildcard lib/*.h) $(TOOL_LIBS) | $(O)/deps.ok
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TOOL_LIBS) $(LIBS)
 
+# LD_PRELOAD shims that fault a program at an exact moment (tests/shim/),
+# built without sanitizers: they only wrap libc calls
+SHIMS := $(patsubst tests/shim/%.c,$(O)/tests/shim/%.so,$(wildcard tests/shim/*.c))
+$(O)/tests/shim/%.so: tests/shim/%.c
+	@mkdir -p $(dir $@)
+	$(CC) -shared -fPIC -O2 $(WARN) -o $@ $< -ldl
+
 # Under sanitizers the library's own tests check for leaks too; the programs
 # exit on errors and signals without freeing what the OS reclaims anyway, so
 # leak detection is off for them (every other sanitizer check stays on).
 TOOL_TEST_ENV := $(if $(SANITIZE),ASAN_OPTIONS=detect_leaks=0)
-check: all $(TESTS)
+check: all $(TESTS) $(SHIMS)
 	@command -v prove >/dev/null || { echo "make: prove (Debian package perl) is needed to run the tests" >&2; exit 1; }
 	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f $(TESTS)
 	$(TOOL_TEST_ENV) GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) PYTHON=$(PYTHON) prove -f tests/*.sh

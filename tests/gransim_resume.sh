@@ -46,6 +46,9 @@ S=$BIN/gransim
 G=$BIN/gframe
 M=$BIN/mksubstrate
 tap_need "$S" "$G" "$M"
+# the shim of section 4d, found before the test moves to its temporary folder
+SHIM=${GRANULAR_BUILD:-build}/tests/shim/kill_at_rename.so
+case $SHIM in /*) ;; *) SHIM=$PWD/$SHIM ;; esac
 
 tap_tmp gransim_resume
 
@@ -462,6 +465,71 @@ s=$?
 ok $s "... or into a second file: gframe cat of the two gives the same frames (the scenes differ only in time)"
 [ $s -ne 0 ] && diag ext2.err
 cd .. || exit 1
+
+# ---- 4d. SIGKILL right after each checkpoint is in place ---------------------
+# A random kill rarely lands between a checkpoint's rename and the next byte
+# of output; the shim tests/shim/kill_at_rename.c (LD_PRELOAD) kills the run
+# right after its k-th rename, for every k: after the final checkpoint that
+# leaves the output without its end record, which the resume must finish
+# (it once said "nothing to do" and exited 0 on the damaged file).
+# the shim is built without sanitizers: AddressSanitizer must not insist on
+# coming first
+SHIM_ENV=(env LD_PRELOAD="$SHIM" ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0")
+# at_rename K CMD...: run CMD, killed right after its K-th rename; sets st
+at_rename() {
+    local k=$1
+    shift
+    { "${SHIM_ENV[@]}" KILL_AT_RENAME="$k" "$@"; } 2>/dev/null
+    st=$?
+}
+if [ ! -f "$SHIM" ]; then
+    skip "no $SHIM (make builds it): kills right after each checkpoint"
+    skip "no $SHIM: the same with resumes into a new file"
+else
+    mkdir exact && cd exact || exit 1
+    k=0 good=0 kills=0 bad=""
+    while :; do
+        k=$((k + 1))
+        rm -f b.gfr ckb ckb.*
+        at_rename $k "${RUN[@]}" -o b.gfr --checkpoint ckb
+        [ $st -ne 137 ] && break
+        kills=$((kills + 1))
+        "$S" --resume ckb --checkpoint ckb -q 2>exact.err
+        s=$?
+        if [ $s -eq 0 ] && "$G" verify -q b.gfr 2>>exact.err && same_frames ../a.gfr b.gfr; then
+            good=$((good + 1))
+        else
+            bad="$bad $k(status $s: $(head -1 exact.err))"
+        fi
+        [ $k -ge 40 ] && break
+    done
+    [ $st -eq 0 ] && [ $kills -ge 10 ] && [ $good -eq $kills ]
+    ok $? "killed right after each of its $kills checkpoints (the last one final), resumed in place: the frames of the uninterrupted run, the stream verifies ($good good;${bad:- none bad})"
+    # the same for the documented new-file procedure: the first run killed
+    # after its third checkpoint, then the continuation into other.gfr after
+    # each of its checkpoints (the first one written at once)
+    j=0 good=0 kills=0 bad=""
+    while :; do
+        j=$((j + 1))
+        rm -f b0.gfr other.gfr ckb ckb.*
+        at_rename 3 "${RUN[@]}" -o b0.gfr --checkpoint ckb
+        at_rename $j "$S" --resume ckb --checkpoint ckb -o other.gfr -q
+        [ $st -ne 137 ] && break
+        kills=$((kills + 1))
+        "$S" --resume ckb --checkpoint ckb -o other.gfr -q 2>exact.err
+        s=$?
+        if [ $s -eq 0 ] && "$G" cat --encoding f64 -o joined.gfr b0.gfr other.gfr 2>>exact.err &&
+            same_frames ../a.gfr joined.gfr; then
+            good=$((good + 1))
+        else
+            bad="$bad $j(status $s: $(head -1 exact.err))"
+        fi
+        [ $j -ge 40 ] && break
+    done
+    [ $st -eq 0 ] && [ $kills -ge 8 ] && [ $good -eq $kills ]
+    ok $? "... and resumed into a new file killed right after each of its $kills checkpoints: gframe cat b0.gfr other.gfr gives the uninterrupted run's frames ($good good;${bad:- none bad})"
+    cd .. || exit 1
+fi
 
 # ---- 5. an output changed after the checkpoint -----------------------------------
 interrupted damage SIGINT 2>/dev/null

@@ -714,58 +714,100 @@ static int same_file(const char *a, const char *b)
     return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
-/* Resuming into a new file after a kill: the file the checkpoint vouches
- * for, cut short without its end record, is cut back to those bytes and
- * closed with its index and end record, so that it and
- * the new file, read in order (gframe cat FIRST NEW), give the frames of an
- * uninterrupted run; the frames it held past the checkpoint are computed
- * again into the new file.  When that file cannot be finished (gone,
- * damaged within the bytes vouched for) the run still goes on, with a
- * warning saying which of its frames to keep. */
-static void finish_previous(const run *r, const checkpoint *ck)
+/* What finish_output found and did with the file a checkpoint vouches for. */
+enum { FIN_WHOLE, FIN_DONE, FIN_BUSY, FIN_FAILED };
+
+/* The file the checkpoint vouches for, cut short by a kill without its end
+ * record, is cut back to those bytes and closed with its index and end
+ * record; a complete stream (its end record there: a run stopped by a
+ * signal, or one that finished) is left as it is.  Returns FIN_WHOLE (left
+ * as it was), FIN_DONE (finished), FIN_BUSY (another process holds it:
+ * *holder) or FIN_FAILED (gone, or damaged within those bytes: *err says
+ * why); *last is the time of its last readable frame. */
+static int finish_output(const run *r, const checkpoint *ck, double *last, long *holder, int *err)
 {
-    const char *prev = ck->output;
-    double t = (double)ck->meta[M_STEP] * r->sim.m.dt;
-    /* a complete stream (its end record there: a run stopped by a signal,
-     * or one that finished) is left as it is; only one a kill cut short is
-     * finished */
+    const char *path = ck->output;
     gf_reader *rd = NULL;
-    const char *paths[] = {prev};
-    double last = -INFINITY;
+    const char *paths[] = {path};
     int complete = 0;
+    *last = -INFINITY;
     if (gf_reader_open(&rd, paths, 1) == GF_OK) {
         gf_frame f;
         int rrc;
         gf_reader_want(rd, 0);
-        while ((rrc = gf_reader_next_frame(rd, &f)) == GF_OK) last = f.time;
+        while ((rrc = gf_reader_next_frame(rd, &f)) == GF_OK) *last = f.time;
         complete = rrc == GF_END;
     }
     gf_reader_close(rd);
-    if (complete) {
+    if (complete) return FIN_WHOLE;
+    int fd = open(path, O_RDWR), rc = GF_ESYS;
+    gf_writer *w = NULL;
+    if (fd >= 0 && gt_lock_try(fd, holder)) {
+        close(fd);
+        return FIN_BUSY;
+    }
+    if (fd >= 0) {
+        rc = gf_writer_resume(&w, fd, path, &r->wo, ck->meta[M_BYTES], (uint32_t)ck->meta[M_CRC]);
+        if (!rc) rc = gf_writer_close(w);
+        if (!rc && fsync(fd) && errno != EINVAL) rc = GF_ESYS;
+        close(fd);
+    }
+    *err = rc;
+    return rc ? FIN_FAILED : FIN_DONE;
+}
+
+/* Resuming into a new file after a kill: the file the checkpoint vouches
+ * for is finished at those bytes (finish_output), so that it and the new
+ * file, read in order (gframe cat FIRST NEW), give the frames of an
+ * uninterrupted run; the frames it held past the checkpoint are computed
+ * again into the new file.  When that file cannot be finished the run
+ * still goes on, with a warning saying which of its frames to keep. */
+static void finish_previous(const run *r, const checkpoint *ck)
+{
+    const char *prev = ck->output;
+    double t = (double)ck->meta[M_STEP] * r->sim.m.dt, last;
+    long holder = 0;
+    int err = 0;
+    switch (finish_output(r, ck, &last, &holder, &err)) {
+    case FIN_WHOLE:
         if (last > t * (1 + 1e-12))
             gt_warn("%s: complete, with frames past the checkpoint's t = %.9g s that the new file repeats: read "
                     "the two with gframe cat --to %.9g for the first",
                     prev, t, t);
-        return;
-    }
-    int fd = open(prev, O_RDWR), rc = GF_ESYS;
-    gf_writer *w = NULL;
-    long holder = 0;
-    if (fd >= 0 && gt_lock_try(fd, &holder)) {
+        break;
+    case FIN_BUSY:
         gt_warn("%s: in use by process %ld: not finished; keep only its frames before t = %.9g s", prev, holder, t);
-        close(fd);
-        return;
-    }
-    if (fd >= 0) {
-        rc = gf_writer_resume(&w, fd, prev, &r->wo, ck->meta[M_BYTES], (uint32_t)ck->meta[M_CRC]);
-        if (!rc) rc = gf_writer_close(w);
-        if (!rc && fsync(fd) && errno != EINVAL) rc = GF_ESYS;
-    }
-    if (rc)
+        break;
+    case FIN_FAILED:
         gt_warn("%s: cannot finish it at the checkpoint's %llu bytes (%s): keep only its frames before t = %.9g s "
                 "(gframe cat --to) before reading it with the new file",
-                prev, (unsigned long long)ck->meta[M_BYTES], why(rc), t);
-    if (fd >= 0) close(fd);
+                prev, (unsigned long long)ck->meta[M_BYTES], why(err), t);
+        break;
+    }
+}
+
+/* Resuming a finished run (its final checkpoint) with nothing left to do:
+ * a kill between that checkpoint and the output's end record leaves the
+ * output without its index and end record, so it is finished here; exit 0
+ * only when the output is whole. */
+static void finish_complete(run *r, const checkpoint *ck)
+{
+    if (!strcmp(ck->output, "-")) return;
+    if (r->checkpoint) gt_ckpt_lock(&r->ckl, r->checkpoint); /* one writer, as in open_output */
+    double last;
+    long holder = 0;
+    int err = 0;
+    switch (finish_output(r, ck, &last, &holder, &err)) {
+    case FIN_DONE:
+        if (!r->quiet) gt_warn("%s: finished with the index and end record a kill had cut off", ck->output);
+        break;
+    case FIN_BUSY:
+        gt_die("%s: in use by process %ld", ck->output, holder);
+    case FIN_FAILED:
+        gt_die("%s: the run is complete by its checkpoint, but its output cannot be finished at the %llu bytes the "
+               "checkpoint vouches for (%s)",
+               ck->output, (unsigned long long)ck->meta[M_BYTES], why(err));
+    }
 }
 
 static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
@@ -1095,6 +1137,7 @@ int main(int argc, char **argv)
             gt_usage("%s: the checkpoint is at t = %.9g s, after the end asked for (t = %.9g s): give a longer --time",
                      gt_str(&o, "resume"), tck, tend);
         if (r.frame_k >= r.nframes) {
+            finish_complete(&r, &ck);
             if (!r.quiet)
                 gt_warn("%s: the run is complete (t = %.9g s): nothing to do; give a longer --time to extend it",
                         gt_str(&o, "resume"), tck);
