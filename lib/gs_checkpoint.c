@@ -101,9 +101,13 @@ void gs_counters_unpack(gs_counters *c, const uint64_t v[GS_COUNTER_WORDS])
  * Who sleeps since when until when, where the lists were built, and which
  * certificates rely on free neighbours (the state holds the sleepers'
  * anchors): n u64 anchors, n u64 wake steps, 2 n doubles ref, 2 n doubles
- * sref, n relies bytes. */
+ * sref, n relies bytes, n u64 wall_free steps.  A checkpoint of a version
+ * without wall_free (49 n bytes) is read with none kept: the run goes on
+ * correctly, though not bit for bit as the older version would have. */
 
-size_t gs_flight_bytes(const gs_sim *s) { return s->integrator == GS_JUMP ? (size_t)s->s.n * 49 : 0; }
+#define GS_FLIGHT_OLD 49
+#define GS_FLIGHT_BYTES 57
+size_t gs_flight_bytes(const gs_sim *s) { return s->integrator == GS_JUMP ? (size_t)s->s.n * GS_FLIGHT_BYTES : 0; }
 
 void gs_flight_pack(const gs_sim *s, unsigned char *p)
 {
@@ -115,6 +119,7 @@ void gs_flight_pack(const gs_sim *s, unsigned char *p)
         gs_le_put_double(p + 16 * (n + i), g->ref, 2);
         gs_le_put_double(p + 16 * (2 * n + i), g->sref, 2);
         p[48 * n + i] = g->relies;
+        gs_le_put_u64(p + 49 * n + 8 * i, &s->wall_free[i], 1);
     }
 }
 
@@ -122,7 +127,8 @@ int gs_sim_resume(gs_sim *s, const unsigned char *flight, size_t len)
 {
     if (s->integrator != GS_JUMP) return gs_sim_build_lists(s) ? GS_ENOMEM : GS_OK;
     size_t n = s->s.n;
-    if (!flight || len != gs_flight_bytes(s)) return GS_ECHECKPOINT;
+    int kept = len == n * GS_FLIGHT_BYTES;
+    if (!flight || (!kept && len != n * GS_FLIGHT_OLD)) return GS_ECHECKPOINT;
     for (size_t i = 0; i < n; i++) {
         gs_grain *g = &s->g[i];
         gs_le_get_u64(&g->anchor, flight + 8 * i, 1);
@@ -130,6 +136,8 @@ int gs_sim_resume(gs_sim *s, const unsigned char *flight, size_t len)
         gs_le_get_double(g->ref, flight + 16 * (n + i), 2);
         gs_le_get_double(g->sref, flight + 16 * (2 * n + i), 2);
         g->relies = flight[48 * n + i];
+        s->wall_free[i] = 0;
+        if (kept) gs_le_get_u64(&s->wall_free[i], flight + 49 * n + 8 * i, 1);
     }
     /* a sleeper wakes after the checkpoint's step and slept from before it */
     for (size_t i = 0; i < n; i++)

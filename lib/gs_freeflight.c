@@ -184,10 +184,10 @@ static double energy_free_time(const gs_sim *s, double gap, double speed_i, uint
  * the paper's scene: make bench). */
 #define GS_ENERGY_BOUND_MIN 0.25
 
-double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int *relies)
+double gs_jump_free_time(const gs_sim *s, uint32_t i, double tw, double vzf, int *relies)
 {
     const double *x = s->s.b[i].pos, *v = s->s.b[i].vel;
-    double tw = gs_wall_free_time(s, i, zf, vzf), tx = tw, te = tw;
+    double tx = tw, te = tw;
     double speed_i = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     const gs_pair_entry *list = s->nb + (size_t)i * s->nb_cap;
     for (uint32_t q = 0; q < s->g[i].nb_count && te > 0; q++) {

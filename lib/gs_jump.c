@@ -201,6 +201,41 @@ static double skin_time(const gs_sim *s, uint32_t i)
     return (sqrt(pv * pv - vv * c) - pv) / vv; /* c < 0: one positive root */
 }
 
+/* Grain i's bound on meeting a plate or scatterer, in seconds, computed
+ * now (gs_wall_free_time) and kept in wall_free as the last step it
+ * certifies: t seconds certify the steps to floor(t/dt) - 1 from now
+ * (certify). */
+static double wall_time(gs_sim *s, uint32_t i, double zf, double vzf)
+{
+    double dt = s->m.dt, tw = gs_wall_free_time(s, i, zf, vzf), k = gs_floor(tw / dt) - 1;
+    s->wall_free[i] = k >= 1 ? s->s.step + (uint64_t)gs_lo(k, 1e12) : 0;
+    return tw;
+}
+/* The same bound from wall_free, while one computed earlier in this flight
+ * (grain i untouched since) covers the next step: a bound on the flight's
+ * path holds from any point of it (the path is the free-flight parabola,
+ * asleep or stepped, up to the rounding the slack covers).  Seconds that
+ * certify the steps to wall_free, or 0. */
+static double wall_time_kept(const gs_sim *s, uint32_t i)
+{
+    uint64_t step = s->s.step, until = s->wall_free[i];
+    return until > step + 1 ? (double)(until - step + 1) * s->m.dt : 0;
+}
+
+/* Seconds grain i (untouched this step) is certain to touch nothing, and
+ * whether that relies on its neighbours' free flight: the wall bound kept
+ * from earlier in the flight when another bound is the shorter (most
+ * re-certifications: a neighbour cut the last one short), else a new one. */
+static double certificate(gs_sim *s, uint32_t i, double zf, double vzf, int *relies)
+{
+    double ts = skin_time(s, i), tk = wall_time_kept(s, i);
+    if (tk > 0) {
+        double t = gs_lo(gs_jump_free_time(s, i, tk, vzf, relies), ts);
+        if (t < tk) return t;
+    }
+    return gs_lo(gs_jump_free_time(s, i, wall_time(s, i, zf, vzf), vzf, relies), ts);
+}
+
 static int out_of_memory(gs_sim *s)
 {
     if (!s->fail.code) s->fail = (gs_failure){GS_ENOMEM, s->s.step, 0, 0, -1, 0};
@@ -219,6 +254,7 @@ static void certify(gs_sim *s, double zf, double vzf)
     for (uint32_t t = 0; t < s->ntouched; t++) {
         uint32_t i = s->tlist[t];
         s->g[i].mark = 1;
+        s->wall_free[i] = 0; /* a contact: a new flight */
         /* a grain-grain contact (or a centre-law plate contact) breaks
          * every bound on where i goes; any contact breaks the free flight
          * some certificates count on */
@@ -262,7 +298,7 @@ static void certify(gs_sim *s, double zf, double vzf)
         uint32_t i = s->act[q];
         if (!s->g[i].mark) {
             int relies;
-            double t = gs_lo(gs_jump_free_time(s, i, zf, vzf, &relies), skin_time(s, i));
+            double t = certificate(s, i, zf, vzf, &relies);
             double k = gs_floor(t / dt) - 1;
             if (k >= 1) {
                 if (k > 1e12) k = 1e12;

@@ -64,6 +64,7 @@ int gs_sim_init(gs_sim *s)
     s->heap = calloc_or_flag(n, sizeof(uint32_t), &bad);
     s->hpos = calloc_or_flag(n, sizeof(uint32_t), &bad);
     s->hkey = calloc_or_flag(n, sizeof(uint64_t), &bad);
+    s->wall_free = calloc_or_flag(n, sizeof(uint64_t), &bad);
     s->view_pos = calloc_or_flag(3 * (size_t)n, sizeof(double), &bad);
     s->view_vel = calloc_or_flag(3 * (size_t)n, sizeof(double), &bad);
     s->view_omega = calloc_or_flag(3 * (size_t)n, sizeof(double), &bad);
@@ -122,6 +123,7 @@ void gs_sim_free(gs_sim *s)
     free(s->heap);
     free(s->hpos);
     free(s->hkey);
+    free(s->wall_free);
     free(s->view_pos);
     free(s->view_vel);
     free(s->view_omega);

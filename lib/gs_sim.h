@@ -149,6 +149,13 @@ typedef struct {
     uint32_t *hpos;               /* hpos[i]: i's place in heap, UINT32_MAX if none; apart from g,
                                    * since sifting writes it for grains the step does not read */
     uint64_t *hkey;               /* wake step of heap[p] */
+    /* wall_free[i]: the last step up to which grain i's present free flight
+     * provably meets no plate or scatterer (its last wall certificate), 0
+     * when none holds: a contact ends the flight and clears it.  A grain
+     * re-certified within the same flight (woken by a neighbour, or by a
+     * certificate its neighbours cut short) takes its wall bound from here
+     * instead of computing it again (gs_jump.c) */
+    uint64_t *wall_free;
     double *view_pos, *view_vel, *view_omega; /* gs_sim_view's output, 3 n each */
     /* the floor's motion (gs_drive.c): cos and sin of w dt b for b <
      * GS_DRIVE_BLOCK, side by side, and of w dt B a for the block a last

@@ -208,9 +208,11 @@ static inline void gs_current(const gs_sim *s, uint32_t j, double x[3], double v
  * at their present velocities. */
 double gs_wall_free_time(const gs_sim *s, uint32_t i, double zf, double vzf);
 double gs_free_time(const gs_sim *s, uint32_t i, double zf, double vzf);
-/* The jump integrator's: the neighbours bounded either way (see the source);
- * *relies is set when the certificate holds only while the neighbours now in
- * free flight stay so. */
-double gs_jump_free_time(const gs_sim *s, uint32_t i, double zf, double vzf, int *relies);
+/* The jump integrator's: tw, the plates' and scatterers' bound
+ * (gs_wall_free_time, or one still holding from earlier in the same
+ * flight), with the neighbours bounded either way (see the source); *relies
+ * is set when the certificate holds only while the neighbours now in free
+ * flight stay so. */
+double gs_jump_free_time(const gs_sim *s, uint32_t i, double tw, double vzf, int *relies);
 
 #endif

@@ -164,6 +164,49 @@ static void test_certificates(const scene *sc, long nsteps)
     sim_release(&s);
 }
 
+/* A checkpoint of the version before wall_free (its flight item 49 n
+ * bytes, the first part of today's 57 n) resumes, with no wall bound kept,
+ * and its certificates still hold by brute force; an item of another
+ * length is refused. */
+static void test_old_flight(const scene *sc, long nsteps)
+{
+    gs_sim a, b;
+    setup(&a, sc, 1);
+    int rc = gs_sim_init(&a) || gs_sim_prime(&a);
+    for (long k = 0; k < nsteps && !rc; k++) rc = gs_sim_step(&a);
+    size_t n = a.s.n, len = gs_flight_bytes(&a);
+    unsigned char *state = malloc(gs_state_bytes(a.s.n)), *flight = malloc(len);
+    gs_state_pack(&a.s, state);
+    gs_flight_pack(&a, flight);
+    long kept = 0;
+    for (size_t i = 0; i < n; i++) kept += a.wall_free[i] > a.s.step;
+    setup(&b, sc, 1);
+    gs_state_unpack(&b.s, state);
+    b.s.step = a.s.step; /* gransim keeps it in the checkpoint's meta item */
+    rc = rc || gs_sim_init(&b);
+    int wrong_len = gs_sim_resume(&b, flight, 50 * n), old = gs_sim_resume(&b, flight, 49 * n);
+    long dropped = 0, checked = 0, missed = 0;
+    for (size_t i = 0; i < n; i++) dropped += b.wall_free[i] == 0;
+    for (long k = 0; k < nsteps && !rc && !old; k++) {
+        rc = gs_sim_step(&b);
+        const double *pos, *vel;
+        gs_sim_view(&b, &pos, &vel, NULL);
+        double zf = floor_z(&b.m, (double)b.s.step * b.m.dt);
+        for (uint32_t i = 0; i < b.s.n; i++) {
+            if (!b.g[i].wake) continue;
+            checked++;
+            missed += overlaps(&b, i, &pos[3 * i], pos, zf);
+        }
+    }
+    ok(len == 57 * n && kept > 0 && wrong_len == GS_ECHECKPOINT && old == GS_OK && dropped == (long)n && !rc &&
+           checked > 0 && missed == 0,
+       "%s: a flight item of 57 n bytes (%ld of %zu grains with a wall bound kept); one of 50 n refused, "
+       "the older 49 n resumed with none kept (%ld), then %ld sleeping grain-steps checked, %ld overlapping",
+       sc->name, kept, n, dropped, checked, missed);
+    free(state), free(flight);
+    sim_release(&a), sim_release(&b);
+}
+
 /* Steps until the largest position difference first exceeds each threshold. */
 typedef struct {
     long pass[2];
@@ -250,6 +293,7 @@ int main(void)
     };
     int ns = (int)(sizeof scenes / sizeof scenes[0]);
     for (int q = 0; q < ns; q++) test_certificates(&scenes[q], 100000);
+    test_old_flight(&scenes[0], 30000);
     for (int q = 0; q < 2; q++) test_divergence(&scenes[q], 400000);
     /* single impacts (not the long rests on the scatterer layer of Gamma
      * 3.5, e_n 0.36, whose counts no Poisson law describes) */
