@@ -19,9 +19,11 @@ BIN=$1
 D=$2
 mkdir -p "$D"
 [ -s "$D/sub.gfr" ] || "$BIN/mksubstrate" --seed 11 --quiet -o "$D/sub.gfr"
-cost() { # N GAMMA EN: ns per grain-step
+cost() { # N GAMMA EN: ns per grain-step, from the simulated s per wall s
+    # gransim reports to 4 digits (its ns per grain-step has 2)
     ${PIN:-} "$BIN/gransim" --substrate "$D/sub.gfr" --n "$1" --gamma "$2" --en "$3" --transient 1 --time 0 --every 0.01 \
-        --seed 7 -o /dev/null 2>&1 | awk '/ns per grain-step/ { for (i = 1; i <= NF; i++) if ($i == "ns") print $(i - 1) }'
+        --seed 7 -o /dev/null 2>&1 | awk -v n="$1" '/ns per grain-step/ { for (i = 1; i <= NF; i++) if ($i == "simulated") r = $(i - 1) }
+            END { printf "%.3f\n", 1e9 * 7.1e-7 / (r * n) }'
 }
 printf '%-6s %-5s %12s %12s\n' Gamma e_n "ns (N 252)" "ns (N 588)"
 : > "$D/proj.txt"
