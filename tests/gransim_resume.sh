@@ -531,6 +531,39 @@ else
     cd .. || exit 1
 fi
 
+# ---- 4e. a run's folder copied or moved; a stale checkpoint --------------------
+# The checkpoint names its output by its path from the checkpoint's folder
+# too: a folder copied whole continues its own output, not the original's
+# (which it once wrote into, exit 0), and a folder moved whole resumes in
+# place.  A checkpoint older than its output (the run was extended by a
+# resume without --checkpoint) is refused rather than cutting the longer
+# output back (it once lost those frames, exit 0).
+mkdir folders && cd folders || exit 1
+T_Q=$(awk -v t="$T" 'BEGIN { print t / 4 }')
+T_H=$(awk -v t="$T" 'BEGIN { print t / 2 }')
+mkdir orig && (cd orig && "$S" "${SCENE[@]}" --time "$T_Q" --checkpoint ck -o run.gfr 2>/dev/null)
+cp -r orig copy && cp orig/run.gfr orig.before
+(cd copy && "$S" --resume ck --checkpoint ck --time "$T_H" -q 2>../copy.err)
+s=$?
+nf() { "$G" info "$1" 2>/dev/null | awk '/^frames:/ { print $2 }'; }
+[ $s -eq 0 ] && cmp -s orig/run.gfr orig.before && "$G" verify -q copy/run.gfr && [ "$(nf copy/run.gfr)" -gt "$(nf orig/run.gfr)" ]
+ok $? "a run's folder copied whole resumes into the copy's output, the original's untouched (status $s; frames $(nf orig/run.gfr) and $(nf copy/run.gfr))"
+[ $s -ne 0 ] && diag copy.err
+mv copy moved
+"$S" --resume moved/ck --checkpoint moved/ck --time "$T" -q 2>moved.err
+s=$?
+[ $s -eq 0 ] && "$G" verify -q moved/run.gfr && [ "$(nf moved/run.gfr)" -gt "$(nf orig.before)" ] && [ ! -e copy ]
+ok $? "... and moved whole, resumes in place from another folder (status $s)"
+[ $s -ne 0 ] && diag moved.err
+# orig/ck is at T_Q; extend orig without --checkpoint, then resume from the
+# stale checkpoint
+"$S" --resume orig/ck --time "$T_H" -q 2>/dev/null && cp orig/run.gfr extended.gfr
+"$S" --resume orig/ck --checkpoint orig/ck --time "$T" -q 2>stale.err
+s=$?
+[ $s -eq 1 ] && cmp -s orig/run.gfr extended.gfr && [ "$(wc -l <stale.err)" -eq 1 ] && grep -q 'run.gfr: complete, with frames to' stale.err
+ok $? "a checkpoint older than its output (extended by a resume without --checkpoint) is refused, exit 1, the output untouched (status $s: $(head -1 stale.err))"
+cd .. || exit 1
+
 # ---- 5. an output changed after the checkpoint -----------------------------------
 interrupted damage SIGINT 2>/dev/null
 cd damage || exit 1
@@ -573,8 +606,10 @@ cp b.gfr orig.gfr
 for change in "--en 0.5" "--mu 0.3" "--phi 0.3" "--gamma 7.2" "--plate-friction centre" "--encoding quant" "--seed 2"; do
     "$S" --resume ckb --checkpoint ckb -q $change >/dev/null 2>opt.err
     s=$?
-    [ $s -eq 2 ] && grep -q '^gransim: .*resum' opt.err && cmp -s b.gfr orig.gfr
-    ok $? "--resume with $change is refused with exit 2, the output untouched (status $s: $(head -1 opt.err))"
+    # the message names the option given, also where it sets another key
+    # (--gamma the amplitude, --phi the number of grains)
+    [ $s -eq 2 ] && grep -q '^gransim: .*resum' opt.err && opt=${change%% *} && grep -q -e "'${opt#--}" -e "(set by $opt)" opt.err && cmp -s b.gfr orig.gfr
+    ok $? "--resume with $change is refused with exit 2 naming ${change%% *}, the output untouched (status $s: $(head -1 opt.err))"
 done
 # a run of another integrator resumes with it, without repeating
 # --integrator (the integrator is recorded: the checkpoint's is restored)

@@ -109,6 +109,7 @@ typedef struct {
     double progress_every;    /* wall s between log lines when stderr is no terminal */
     const char *output, *checkpoint;
     char *output_abs;         /* the output's absolute path, for the checkpoint */
+    char *output_rel;         /* ... and its path from the checkpoint's folder, when inside it */
     int new_file;             /* a resumed run continuing into a new file */
     gf_writer *w;
     int out_fd;
@@ -593,11 +594,16 @@ static int write_checkpoint(run *r)
         if (!flight) gt_die("out of memory");
         gs_flight_pack(&r->sim, flight);
     }
-    gf_item items[5] = {{"state", state, state_len},
+    /* the output by its absolute path and, when it lies in the checkpoint's
+     * folder, by its path from there: a folder copied or moved whole
+     * resumes into its own output, not the original's */
+    gf_item items[6] = {{"state", state, state_len},
                         {"meta", metab, sizeof metab},
                         {"output", outname, strlen(outname)},
-                        {"checkpoint-every", everyb, sizeof everyb},
-                        {"flight", flight, flight_len}};
+                        {"checkpoint-every", everyb, sizeof everyb}};
+    size_t nitems = 4;
+    if (r->out_fd != 1 && r->output_rel) items[nitems++] = (gf_item){"output-rel", r->output_rel, strlen(r->output_rel)};
+    if (r->sim.integrator == GS_JUMP) items[nitems++] = (gf_item){"flight", flight, flight_len};
 
     size_t len = strlen(r->checkpoint) + 16;
     char *tmp = malloc(len), *prev = malloc(len);
@@ -612,7 +618,7 @@ static int write_checkpoint(run *r)
     gf_writer *cw;
     rc = gf_writer_open(&cw, fd, tmp, r->scene, &co);
     if (!rc && s->nsub) rc = gf_writer_put_substrate(cw, s->nsub, s->sub);
-    if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, (r->sim.integrator == GS_JUMP) ? 5 : 4);
+    if (!rc) rc = gf_writer_put_checkpoint(cw, (double)s->step * r->sim.m.dt, s->step, items, nitems);
     if (!rc) rc = gf_writer_close(cw);
     else gf_writer_abandon(cw);
     if (rc) gt_die("cannot write checkpoint %s: %s", tmp, why(rc));
@@ -646,8 +652,35 @@ typedef struct {
     int have_every;
 } checkpoint;
 
+/* The absolute path of the folder that holds file `path` (which need not
+ * exist), or NULL. */
+static char *dirname_abs(const char *path)
+{
+    char *d = strdup(path), *slash = d ? strrchr(d, '/') : NULL;
+    if (!d) return NULL;
+    if (slash == d) slash[1] = 0; /* /file: the root */
+    else if (slash) *slash = 0;
+    char *abs = realpath(slash ? d : ".", NULL);
+    free(d);
+    return abs;
+}
+
+/* The path of `rel` from the folder of file `path` (NULL out of memory or
+ * when that folder is gone). */
+static char *beside(const char *path, const char *rel)
+{
+    char *dir = dirname_abs(path);
+    if (!dir) return NULL;
+    size_t len = strlen(dir) + strlen(rel) + 2;
+    char *p = malloc(len);
+    if (p) snprintf(p, len, "%s/%s", dir, rel);
+    free(dir);
+    return p;
+}
+
 static void read_checkpoint(const char *path, checkpoint *ck)
 {
+    char *rel = NULL;
     memset(ck, 0, sizeof *ck);
     struct stat st;
     if (stat(path, &st))
@@ -690,7 +723,11 @@ static void read_checkpoint(const char *path, checkpoint *ck)
                 memcpy(ck->flight, it[i].data, it[i].size);
                 ck->flight_len = it[i].size;
             } else if (!strcmp(it[i].name, "output")) {
+                free(ck->output);
                 ck->output = strndup(it[i].data, it[i].size);
+            } else if (!strcmp(it[i].name, "output-rel")) {
+                free(rel);
+                rel = strndup(it[i].data, it[i].size);
             } else if (!strcmp(it[i].name, "checkpoint-every") && it[i].size == 8) {
                 gs_le_get_double(&ck->every, it[i].data, 1);
                 ck->have_every = isfinite(ck->every) && ck->every >= 0;
@@ -701,6 +738,17 @@ static void read_checkpoint(const char *path, checkpoint *ck)
     if (rc != GF_END) gt_die_reader(rd, rc);
     if (!found || !ck->state || !ck->output) gt_die("%s: not a gransim checkpoint", path);
     gf_reader_close(rd);
+    /* the output beside the checkpoint (its folder copied or moved whole),
+     * else where it was written; named beside the checkpoint when neither
+     * is there */
+    char *near = rel ? beside(path, rel) : NULL;
+    if (near && (!access(near, F_OK) || access(ck->output, F_OK))) {
+        free(ck->output);
+        ck->output = near;
+    } else {
+        free(near);
+    }
+    free(rel);
 }
 
 /* ---- output ------------------------------------------------------------ */
@@ -724,9 +772,11 @@ enum { FIN_WHOLE, FIN_DONE, FIN_BUSY, FIN_FAILED };
  * as it was), FIN_DONE (finished), FIN_BUSY (another process holds it:
  * *holder) or FIN_FAILED (gone, or damaged within those bytes: *err says
  * why); *last is the time of its last readable frame. */
-static int finish_output(const run *r, const checkpoint *ck, double *last, long *holder, int *err)
+/* 1 when the stream at path is complete (its end record there), 0 when it
+ * is cut short, damaged or unreadable; *last is the time of its last
+ * readable frame (-inf if none). */
+static int stream_complete(const char *path, double *last)
 {
-    const char *path = ck->output;
     gf_reader *rd = NULL;
     const char *paths[] = {path};
     int complete = 0;
@@ -739,7 +789,13 @@ static int finish_output(const run *r, const checkpoint *ck, double *last, long 
         complete = rrc == GF_END;
     }
     gf_reader_close(rd);
-    if (complete) return FIN_WHOLE;
+    return complete;
+}
+
+static int finish_output(const run *r, const checkpoint *ck, double *last, long *holder, int *err)
+{
+    const char *path = ck->output;
+    if (stream_complete(path, last)) return FIN_WHOLE;
     int fd = open(path, O_RDWR), rc = GF_ESYS;
     gf_writer *w = NULL;
     if (fd >= 0 && gt_lock_try(fd, holder)) {
@@ -829,8 +885,20 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
     } else if (ck && same_file(path, ck->output)) {
         /* continue the same file: cut back to what the checkpoint saw */
         r->out_fd = open(path, O_RDWR);
-        if (r->out_fd < 0) gt_die("%s: %s", path, strerror(errno));
+        if (r->out_fd < 0)
+            gt_die("%s: %s%s", path, strerror(errno),
+                   errno == ENOENT ? " (the output this checkpoint continues; to go on into another file, give -o FILE)"
+                                   : "");
         gt_lock_or_die(r->out_fd, path);
+        /* a complete stream with frames past the checkpoint was extended
+         * by a later run that left no newer checkpoint here: cutting it
+         * back would lose those frames */
+        double last, t = (double)ck->meta[M_STEP] * r->sim.m.dt;
+        if (stream_complete(path, &last) && last > t * (1 + 1e-12))
+            gt_die("%s: complete, with frames to t = %.9g s, past the checkpoint's t = %.9g s (a later run extended "
+                   "it and left no newer checkpoint): not cut back; resume into a new file with -o, and read the two "
+                   "with gframe cat --to %.9g for this one",
+                   path, last, t, t);
         rc = gf_writer_resume(&r->w, r->out_fd, path, &r->wo, ck->meta[M_BYTES], (uint32_t)ck->meta[M_CRC]);
         if (rc == GF_ECRC || rc == GF_ETRUNC)
             gt_die("%s: does not hold the %llu bytes the checkpoint vouches for (%s): resume into a new file with -o",
@@ -850,6 +918,12 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
         if (!rc && r->sim.s.nsub) rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub);
     }
     if (r->out_fd != 1) r->output_abs = realpath(path, NULL);
+    if (r->out_fd != 1 && r->output_abs && r->checkpoint) {
+        char *dir = dirname_abs(r->checkpoint);
+        size_t dl = dir ? strlen(dir) : 0;
+        if (dir && !strncmp(r->output_abs, dir, dl) && r->output_abs[dl] == '/') r->output_rel = strdup(r->output_abs + dl + 1);
+        free(dir);
+    }
     if (rc) gt_die("%s: %s", path, why(rc));
     if (!strcmp(path, "-") && r->sim.s.nsub && (rc = gf_writer_put_substrate(r->w, r->sim.s.nsub, r->sim.s.sub)))
         gt_die("(stdout): %s", gf_strerror(rc));
@@ -1090,8 +1164,12 @@ int main(int argc, char **argv)
         const char *diff = NULL;
         if (!gf_scene_same(r.scene, ck.scene, &diff)) {
             const char *was = diff ? gf_scene_get(ck.scene, diff) : NULL, *now = diff ? gf_scene_get(r.scene, diff) : NULL;
-            gt_usage("%s: the options given change '%s' from %s to %s: physics options cannot change when resuming",
-                     gt_str(&o, "resume"), diff ? diff : "?", was ? was : "none", now ? now : "none");
+            /* a scene key that another option sets: name the option given */
+            const char *via = NULL;
+            if (diff && !strcmp(diff, "amplitude") && gt_given(&o, "gamma")) via = " (set by --gamma)";
+            if (diff && !strcmp(diff, "n") && gt_given(&o, "phi")) via = " (set by --phi)";
+            gt_usage("%s: the options given change '%s'%s from %s to %s: physics options cannot change when resuming",
+                     gt_str(&o, "resume"), diff ? diff : "?", via ? via : "", was ? was : "none", now ? now : "none");
         }
     }
     r.quiet = gt_flag(&o, "quiet");
