@@ -765,13 +765,6 @@ static int same_file(const char *a, const char *b)
 /* What finish_output found and did with the file a checkpoint vouches for. */
 enum { FIN_WHOLE, FIN_DONE, FIN_BUSY, FIN_FAILED };
 
-/* The file the checkpoint vouches for, cut short by a kill without its end
- * record, is cut back to those bytes and closed with its index and end
- * record; a complete stream (its end record there: a run stopped by a
- * signal, or one that finished) is left as it is.  Returns FIN_WHOLE (left
- * as it was), FIN_DONE (finished), FIN_BUSY (another process holds it:
- * *holder) or FIN_FAILED (gone, or damaged within those bytes: *err says
- * why); *last is the time of its last readable frame. */
 /* 1 when the stream at path is complete (its end record there), 0 when it
  * is cut short, damaged or unreadable; *last is the time of its last
  * readable frame (-inf if none). */
@@ -792,6 +785,13 @@ static int stream_complete(const char *path, double *last)
     return complete;
 }
 
+/* The file the checkpoint vouches for, cut short by a kill without its end
+ * record, is cut back to those bytes and closed with its index and end
+ * record; a complete stream (its end record there: a run stopped by a
+ * signal, or one that finished) is left as it is.  Returns FIN_WHOLE (left
+ * as it was), FIN_DONE (finished), FIN_BUSY (another process holds it:
+ * *holder) or FIN_FAILED (gone, or damaged within those bytes: *err says
+ * why); *last is the time of its last readable frame. */
 static int finish_output(const run *r, const checkpoint *ck, double *last, long *holder, int *err)
 {
     const char *path = ck->output;
