@@ -355,8 +355,9 @@ for sig in INT TERM; do
     cd "sig$sig" || exit 1
     [ $st -eq $want ] && grep -q "^gransim: stopped by signal" "../sig$sig.err"
     ok $? "SIG$sig: gransim exits $want and says where it stopped (status $st: $(head -1 "../sig$sig.err"))"
-    "$G" verify -q b.gfr && "$G" info b.gfr 2>/dev/null | grep -qx 'end record: present'
-    ok $? "SIG$sig: the output is a complete stream with its end record"
+    "$G" verify -q b.gfr && "$G" info b.gfr 2>/dev/null >info.out && grep -qx 'end record: present' info.out &&
+        grep -q '^short: the scene asks for frames to t = ' info.out
+    ok $? "SIG$sig: the output is a complete stream with its end record, which gframe info says stops short"
     k=$(frames b.gfr | wc -l)
     frames ../a.gfr | head -n "$k" >prefix.a
     [ "$k" -gt 0 ] && [ "$k" -lt "$(frames ../a.gfr | wc -l)" ] && frames b.gfr | cmp -s prefix.a -
@@ -364,7 +365,7 @@ for sig in INT TERM; do
     "$G" verify -q ckb 2>/dev/null
     ok $? "SIG$sig: a checkpoint was written and verifies"
     "$S" --resume ckb --checkpoint ckb -q 2>resume.err && "$G" verify -q b.gfr && same_frames ../a.gfr b.gfr &&
-        same_body ../a.gfr b.gfr
+        same_body ../a.gfr b.gfr && ! "$G" info b.gfr 2>/dev/null | grep -q '^short:'
     s=$?
     ok $s "SIG$sig: resuming continues to the uninterrupted run's frames"
     [ $s -ne 0 ] && diag resume.err

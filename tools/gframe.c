@@ -157,6 +157,15 @@ static int run_info(gt_opts *o, int argc, char **argv)
     if (frames) printf(" (t = %.9g .. %.9g s", t0, t1);
     if (frames > 1) printf(", every %.6g s", (t1 - t0) / (double)(frames - 1));
     if (frames) printf(")");
+    /* a stream closed cleanly need not hold the whole run: gransim stopped
+     * by SIGINT or SIGTERM closes it too (gransim(1)); its scene says how
+     * far the run was to go */
+    const char *tr = gf_scene_get(s, "transient"), *tm = gf_scene_get(s, "time"), *ev = gf_scene_get(s, "every");
+    if (frames && tr && tm && ev) {
+        double want = atof(tr) + atof(tm), every = atof(ev);
+        if (every > 0 && t1 < want - 1.5 * every)
+            printf("\nshort: the scene asks for frames to t = %.9g s (a run stopped early, or a window of one)", want);
+    }
     printf("\ncheckpoints: %llu\n", (unsigned long long)st.checkpoints);
     if (st.checkpoints && !frames && rc == GF_END) print_checkpoints(o);
     uint64_t stored = 0, raw = 0;
