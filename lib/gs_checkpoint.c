@@ -105,7 +105,7 @@ void gs_counters_unpack(gs_counters *c, const uint64_t v[GS_COUNTER_WORDS])
  * without wall_free (49 n bytes) is read with none kept: the run goes on
  * correctly, though not bit for bit as the older version would have. */
 
-#define GS_FLIGHT_OLD 49
+#define GS_FLIGHT_OLD 49   /* bytes a grain before wall_free, which follows them */
 #define GS_FLIGHT_BYTES 57
 size_t gs_flight_bytes(const gs_sim *s) { return s->integrator == GS_JUMP ? (size_t)s->s.n * GS_FLIGHT_BYTES : 0; }
 
@@ -119,7 +119,7 @@ void gs_flight_pack(const gs_sim *s, unsigned char *p)
         gs_le_put_double(p + 16 * (n + i), g->ref, 2);
         gs_le_put_double(p + 16 * (2 * n + i), g->sref, 2);
         p[48 * n + i] = g->relies;
-        gs_le_put_u64(p + 49 * n + 8 * i, &s->wall_free[i], 1);
+        gs_le_put_u64(p + GS_FLIGHT_OLD * n + 8 * i, &s->wall_free[i], 1);
     }
 }
 
@@ -137,7 +137,7 @@ int gs_sim_resume(gs_sim *s, const unsigned char *flight, size_t len)
         gs_le_get_double(g->sref, flight + 16 * (2 * n + i), 2);
         g->relies = flight[48 * n + i];
         s->wall_free[i] = 0;
-        if (kept) gs_le_get_u64(&s->wall_free[i], flight + 49 * n + 8 * i, 1);
+        if (kept) gs_le_get_u64(&s->wall_free[i], flight + GS_FLIGHT_OLD * n + 8 * i, 1);
     }
     /* a sleeper wakes after the checkpoint's step and slept from before it */
     for (size_t i = 0; i < n; i++)

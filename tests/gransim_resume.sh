@@ -488,45 +488,50 @@ if [ ! -f "$SHIM" ]; then
     skip "no $SHIM: the same with resumes into a new file"
 else
     mkdir exact && cd exact || exit 1
-    k=0 good=0 kills=0 bad=""
-    while :; do
-        k=$((k + 1))
+    # each_kill SETUP CHECK: for k = 1, 2, ... (at most 40), SETUP k runs
+    # the scene killed right after its k-th checkpoint (sets st), until it
+    # is not killed; after each kill CHECK must pass (it sets s, the
+    # resume's status, and leaves its errors in exact.err).  Sets kills,
+    # good and bad (the failures, with their k).
+    each_kill() {
+        local setup=$1 check=$2 k=0
+        kills=0 good=0 bad=""
+        while :; do
+            k=$((k + 1))
+            $setup $k
+            [ $st -ne 137 ] && break
+            kills=$((kills + 1))
+            if $check; then good=$((good + 1)); else bad="$bad $k(status $s: $(head -1 exact.err))"; fi
+            [ $k -ge 40 ] && break
+        done
+    }
+    in_place_kill() {
         rm -f b.gfr ckb ckb.*
-        at_rename $k "${RUN[@]}" -o b.gfr --checkpoint ckb
-        [ $st -ne 137 ] && break
-        kills=$((kills + 1))
+        at_rename "$1" "${RUN[@]}" -o b.gfr --checkpoint ckb
+    }
+    in_place_check() {
         "$S" --resume ckb --checkpoint ckb -q 2>exact.err
         s=$?
-        if [ $s -eq 0 ] && "$G" verify -q b.gfr 2>>exact.err && same_frames ../a.gfr b.gfr; then
-            good=$((good + 1))
-        else
-            bad="$bad $k(status $s: $(head -1 exact.err))"
-        fi
-        [ $k -ge 40 ] && break
-    done
+        [ $s -eq 0 ] && "$G" verify -q b.gfr 2>>exact.err && same_frames ../a.gfr b.gfr
+    }
+    each_kill in_place_kill in_place_check
     [ $st -eq 0 ] && [ $kills -ge 10 ] && [ $good -eq $kills ]
     ok $? "killed right after each of its $kills checkpoints (the last one final), resumed in place: the frames of the uninterrupted run, the stream verifies ($good good;${bad:- none bad})"
     # the same for the documented new-file procedure: the first run killed
     # after its third checkpoint, then the continuation into other.gfr after
     # each of its checkpoints (the first one written at once)
-    j=0 good=0 kills=0 bad=""
-    while :; do
-        j=$((j + 1))
+    new_file_kill() {
         rm -f b0.gfr other.gfr ckb ckb.*
         at_rename 3 "${RUN[@]}" -o b0.gfr --checkpoint ckb
-        at_rename $j "$S" --resume ckb --checkpoint ckb -o other.gfr -q
-        [ $st -ne 137 ] && break
-        kills=$((kills + 1))
+        at_rename "$1" "$S" --resume ckb --checkpoint ckb -o other.gfr -q
+    }
+    new_file_check() {
         "$S" --resume ckb --checkpoint ckb -o other.gfr -q 2>exact.err
         s=$?
-        if [ $s -eq 0 ] && "$G" cat --encoding f64 -o joined.gfr b0.gfr other.gfr 2>>exact.err &&
-            same_frames ../a.gfr joined.gfr; then
-            good=$((good + 1))
-        else
-            bad="$bad $j(status $s: $(head -1 exact.err))"
-        fi
-        [ $j -ge 40 ] && break
-    done
+        [ $s -eq 0 ] && "$G" cat --encoding f64 -o joined.gfr b0.gfr other.gfr 2>>exact.err &&
+            same_frames ../a.gfr joined.gfr
+    }
+    each_kill new_file_kill new_file_check
     [ $st -eq 0 ] && [ $kills -ge 8 ] && [ $good -eq $kills ]
     ok $? "... and resumed into a new file killed right after each of its $kills checkpoints: gframe cat b0.gfr other.gfr gives the uninterrupted run's frames ($good good;${bad:- none bad})"
     cd .. || exit 1

@@ -126,6 +126,13 @@ static void print_checkpoints(const gt_opts *o)
     gf_reader_close(r);
 }
 
+/* Scene value `key` as a number, or def when absent or not a number. */
+static double scene_num(const gf_scene *s, const char *key, double def)
+{
+    double v;
+    return gf_scene_get_double(s, key, &v) == GF_OK ? v : def;
+}
+
 static int run_info(gt_opts *o, int argc, char **argv)
 {
     (void)argc, (void)argv;
@@ -160,12 +167,9 @@ static int run_info(gt_opts *o, int argc, char **argv)
     /* a stream closed cleanly need not hold the whole run: gransim stopped
      * by SIGINT or SIGTERM closes it too (gransim(1)); its scene says how
      * far the run was to go */
-    const char *tr = gf_scene_get(s, "transient"), *tm = gf_scene_get(s, "time"), *ev = gf_scene_get(s, "every");
-    if (frames && tr && tm && ev) {
-        double want = atof(tr) + atof(tm), every = atof(ev);
-        if (every > 0 && t1 < want - 1.5 * every)
-            printf("\nshort: the scene asks for frames to t = %.9g s (a run stopped early, or a window of one)", want);
-    }
+    double want = scene_num(s, "transient", NAN) + scene_num(s, "time", NAN), every = scene_num(s, "every", NAN);
+    if (frames && every > 0 && t1 < want - 1.5 * every)
+        printf("\nshort: the scene asks for frames to t = %.9g s (a run stopped early, or a window of one)", want);
     printf("\ncheckpoints: %llu\n", (unsigned long long)st.checkpoints);
     if (st.checkpoints && !frames && rc == GF_END) print_checkpoints(o);
     uint64_t stored = 0, raw = 0;
@@ -596,12 +600,6 @@ static int run_pack(gt_opts *o, int argc, char **argv)
 }
 
 /* ---- xyz --------------------------------------------------------------- */
-
-static double scene_num(const gf_scene *s, const char *key, double def)
-{
-    double v;
-    return gf_scene_get_double(s, key, &v) == GF_OK ? v : def;
-}
 
 static int run_xyz(gt_opts *o, int argc, char **argv)
 {
