@@ -54,12 +54,17 @@ void gs_pair(gs_sim *s, uint32_t i, const gs_pair_entry *e)
                       vi[1] - vj[1] - R * (ws[2] * nrm[0] - ws[0] * nrm[2]),
                       vi[2] - vj[2] - R * (ws[0] * nrm[1] - ws[1] * nrm[0])};
     double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
-    gs_contact(m, GS_SPHERE, xi, nrm, vrel, F, T);
+    double fn = gs_contact(m, GS_SPHERE, xi, nrm, vrel, F, T);
     for (int c = 0; c < 3; c++) {
         s->wk[i].force[c] += F[c];
         s->wk[j].force[c] -= F[c];
         s->wk[i].torque[c] += T[c];
         s->wk[j].torque[c] += T[c];
+    }
+    if (m->mu_roll[GS_SPHERE] > 0) { /* against the relative spin w_i - w_j: j gets the opposite torque */
+        double wrel[3] = {wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]}, Tr[3] = {0, 0, 0};
+        gs_rolling(m, GS_SPHERE, fn, nrm, wrel, Tr);
+        for (int c = 0; c < 3; c++) s->wk[i].torque[c] += Tr[c], s->wk[j].torque[c] -= Tr[c];
     }
     note(s, GS_SPHERE, xi, i, j);
 }
@@ -79,14 +84,16 @@ void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
         double n[3] = {0, 0, 1};
         /* v_rel = v - R w x n - (0, 0, vzf); w x n = (w_y, -w_x, 0) */
         double vrel[3] = {v[0] - Rp * w[1], v[1] + Rp * w[0], v[2] - vzf};
-        gs_contact(m, GS_FLOOR, R - h, n, vrel, F, T);
+        double fn = gs_contact(m, GS_FLOOR, R - h, n, vrel, F, T);
+        if (m->mu_roll[GS_FLOOR] > 0) gs_rolling(m, GS_FLOOR, fn, n, w, T); /* the plates do not spin */
         note(s, GS_FLOOR, R - h, i, 0);
     }
     double hc = zf + m->gap - x[2];
     if (hc < R) {
         double n[3] = {0, 0, -1};
         double vrel[3] = {v[0] + Rp * w[1], v[1] - Rp * w[0], v[2] - vzf};
-        gs_contact(m, GS_CEILING, R - hc, n, vrel, F, T);
+        double fn = gs_contact(m, GS_CEILING, R - hc, n, vrel, F, T);
+        if (m->mu_roll[GS_CEILING] > 0) gs_rolling(m, GS_CEILING, fn, n, w, T);
         note(s, GS_CEILING, R - hc, i, 0);
     }
     if (h >= m->rc_scat || s->s.nsub == 0) return;
@@ -101,7 +108,8 @@ void gs_walls(gs_sim *s, uint32_t i, double zf, double vzf)
         double ir = 1 / r, n[3] = {d[0] * ir, d[1] * ir, d[2] * ir};
         double vrel[3] = {v[0] - R * (w[1] * n[2] - w[2] * n[1]), v[1] - R * (w[2] * n[0] - w[0] * n[2]),
                           v[2] - R * (w[0] * n[1] - w[1] * n[0]) - vzf};
-        gs_contact(m, GS_SCATTERER, xi, n, vrel, F, T);
+        double fn = gs_contact(m, GS_SCATTERER, xi, n, vrel, F, T);
+        if (m->mu_roll[GS_SCATTERER] > 0) gs_rolling(m, GS_SCATTERER, fn, n, w, T);
         note(s, GS_SCATTERER, xi, i, list[q].k);
     }
 }

@@ -26,22 +26,24 @@
  * factor ~(1 - c) a step; c = 1 would leave an undamped mode that flips the
  * force every step, and a grain with k contacts multiplies the gain by up to
  * about k (2.8 in the hollow of three scatterers), so c = GS_FRICTION_C
- * keeps every case damped.  Torque on i: (-R n) x F_t.  Adds to F and T. */
-static inline void gs_contact(const gs_model *m, int type, double xi, const double n[3], const double vrel[3],
+ * keeps every case damped.  Torque on i: (-R n) x F_t.  Adds to F and T;
+ * returns |F_n| (0 when the bodies do not push), which rolling resistance
+ * (gs_rolling) scales with. */
+static inline double gs_contact(const gs_model *m, int type, double xi, const double n[3], const double vrel[3],
                               double F[3], double T[3])
 {
     double vn = vrel[0] * n[0] + vrel[1] * n[1] + vrel[2] * n[2];
     double fn = m->kappa[type] * xi;
     if (m->gamma[type] != 0) fn -= m->gamma[type] * vn; /* no damping term for e_n = 1 */
-    if (fn <= 0) return; /* the clamp: a contact never pulls */
+    if (fn <= 0) return 0; /* the clamp: a contact never pulls */
     F[0] += fn * n[0];
     F[1] += fn * n[1];
     F[2] += fn * n[2];
     double mu = m->mu[type];
-    if (mu <= 0) return;
+    if (mu <= 0) return fn;
     double vt[3] = {vrel[0] - vn * n[0], vrel[1] - vn * n[1], vrel[2] - vn * n[2]};
     double vts2 = vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2];
-    if (vts2 == 0) return;
+    if (vts2 == 0) return fn;
     double ft = mu * fn, s; /* F_t = s v_t */
     /* Capped, |F_t| = min(mu F_n, k |v_t|) with k = c m_t / dt: where the
      * cap holds (most contacts: slow slip) s = -k, and the comparison on
@@ -60,6 +62,40 @@ static inline void gs_contact(const gs_model *m, int type, double xi, const doub
     T[0] += -R * (n[1] * Ft[2] - n[2] * Ft[1]);
     T[1] += -R * (n[2] * Ft[0] - n[0] * Ft[2]);
     T[2] += -R * (n[0] * Ft[1] - n[1] * Ft[0]);
+    return fn;
+}
+
+/* Rolling resistance: a constant directional torque against the relative
+ * rolling spin w_r (the part of w_rel = w_i - w_j, or w_i against a fixed
+ * body, in the contact plane), M_r = -mu_r R_r |F_n| w_r / |w_r| (Ai, Chen,
+ * Rotter and Ooi, Powder Technology 206, 269 (2011), model A; LIGGGHTS's
+ * rolling_friction cdt; the sliding regime of LAMMPS's rolling sds), with
+ * R_r = R_i R_j / (R_i + R_j) the rolling radius (m->roll_radius).  Why this
+ * model (doc/model.md "Rolling resistance"): one parameter, no contact
+ * history (the simulator keeps none), and dissipative by construction: its
+ * power M_r . w_rel = -|M_r| |w_r| <= 0, so it cannot break the jump
+ * integrator's energy bound.  Near w_r = 0 the pure law would reverse the
+ * torque every step; capped (GS_FRICTION_CAPPED) as the sliding friction
+ * is, |M_r| <= k |w_r| with k = c I_r / dt (m->roll_gain), it removes at
+ * most the fraction c of the rolling spin in a step, and the spin relaxes
+ * to zero without crossing it.  fn is gs_contact's |F_n|; w_rel the
+ * relative spin; adds i's torque to T (for two grains the other gets
+ * -M_r). */
+static inline void gs_rolling(const gs_model *m, int type, double fn, const double n[3], const double wrel[3],
+                              double T[3])
+{
+    double wn = wrel[0] * n[0] + wrel[1] * n[1] + wrel[2] * n[2];
+    double wr[3] = {wrel[0] - wn * n[0], wrel[1] - wn * n[1], wrel[2] - wn * n[2]};
+    double wr2 = wr[0] * wr[0] + wr[1] * wr[1] + wr[2] * wr[2];
+    if (wr2 == 0 || fn <= 0) return;
+    double M = m->mu_roll[type] * m->roll_radius[type] * fn, k = m->roll_gain[type], s; /* M_r = s w_r */
+    if (m->friction == GS_FRICTION_CAPPED && M * M > k * k * wr2)
+        s = -k;
+    else
+        s = -M / sqrt(wr2);
+    T[0] += s * wr[0];
+    T[1] += s * wr[1];
+    T[2] += s * wr[2];
 }
 
 /* The constants of contact type k from its t_n, e_n and effective mass:

@@ -65,6 +65,7 @@ typedef struct {
     double L, sigma, density, gap, freq, amplitude, gravity, tn, dt;
     double en[GS_NTYPES];   /* e_n used to set gamma (nominal, the paper's mapping) */
     double mu[GS_NTYPES];
+    double mu_roll[GS_NTYPES]; /* rolling resistance coefficient (gs_law.h gs_rolling), 0: none */
     double sigma_hs;        /* scatterer diameter */
     int friction;
     int plate_friction;     /* GS_PLATE_CONTACT or GS_PLATE_CENTRE */
@@ -74,9 +75,12 @@ typedef struct {
     double mt[GS_NTYPES];              /* tangential effective mass (friction cap) */
     double slip_gain[GS_NTYPES];       /* the cap's |F_t| / |v_t|: GS_FRICTION_C m_t / dt */
     double kappa[GS_NTYPES], gamma[GS_NTYPES];
+    double roll_radius[GS_NTYPES];     /* rolling radius R_i R_j / (R_i + R_j): R/2, R r_hs/(R + r_hs), R */
+    double roll_gain[GS_NTYPES];       /* the rolling cap's |M_r| / |w_r|: GS_FRICTION_C I_r / dt */
     double w;                          /* drive angular frequency 2 pi f */
     double rc_scat;                    /* contact distance sphere-scatterer */
-    int any_friction;                  /* some mu > 0: rotation matters */
+    int any_friction;                  /* some mu or mu_roll > 0: rotation matters */
+    int any_rolling;                   /* some mu_roll > 0 */
 } gs_model;
 
 

@@ -45,6 +45,7 @@ typedef struct {
     unsigned seed;
     int pure;   /* the pure Coulomb law instead of the capped one */
     int centre; /* plate friction on the centre's velocity (GS_PLATE_CENTRE) */
+    double roll; /* rolling resistance mu_r of every surface (gs_rolling) */
 } scene;
 
 static void setup(gs_sim *s, const scene *sc, int jump)
@@ -66,6 +67,7 @@ static void setup(gs_sim *s, const scene *sc, int jump)
     m->sigma_hs = SIGMA_HS;
     m->friction = sc->pure ? GS_FRICTION_PURE : GS_FRICTION_CAPPED;
     m->plate_friction = sc->centre ? GS_PLATE_CENTRE : GS_PLATE_CONTACT;
+    for (int k = 0; k < GS_NTYPES; k++) m->mu_roll[k] = sc->roll;
     uint32_t n = sc->n;
     sim_alloc(s, n);
     s->integrator = jump ? GS_JUMP : GS_PLAIN;
@@ -290,11 +292,18 @@ int main(void)
         {"Gamma 7.2, e_n 1, plate friction on the centre", 4, 7.2, 1.0, 24, 150, 1, 20, 0, 1},
         {"Gamma 3.5, e_n 1, plate friction on the centre", 4, 3.5, 1.0, 24, 150, 1, 21, 0, 1},
         {"Gamma 20, e_n 0.36, no scatterers, plate friction on the centre", 4, 20.0, 0.36, 24, 0, 1, 22, 0, 1},
+        /* rolling resistance only takes energy (doc/model.md): the energy
+         * bound must still hold, with no contact of its own breaking it */
+        {"Gamma 7.2, e_n 1, rolling resistance 0.2", 4, 7.2, 1.0, 24, 150, 1, 23, 0, 0, 0.2},
+        {"Gamma 3.5, e_n 0.36, rolling resistance 1", 4, 3.5, 0.36, 24, 150, 1, 24, 0, 0, 1.0},
+        {"Gamma 3.5, e_n 1, plate friction on the centre, rolling resistance 0.05", 4, 3.5, 1.0, 24, 150, 1, 25, 0, 1,
+         0.05},
     };
     int ns = (int)(sizeof scenes / sizeof scenes[0]);
     for (int q = 0; q < ns; q++) test_certificates(&scenes[q], 100000);
     test_old_flight(&scenes[0], 30000);
     for (int q = 0; q < 2; q++) test_divergence(&scenes[q], 400000);
+    test_divergence(&scenes[ns - 3], 400000); /* and under rolling resistance */
     /* single impacts (not the long rests on the scatterer layer of Gamma
      * 3.5, e_n 0.36, whose counts no Poisson law describes) */
     test_contacts(&scenes[1], 700000);
