@@ -233,7 +233,7 @@ ok $? "a --scene file sets plate-friction"
 s=$?
 missing=""
 for opt in L n phi sigma density gap freq amplitude gamma tn en en-scatterer en-plate restitution mu mu-sphere \
-    mu-scatterer mu-floor mu-ceiling friction plate-friction gravity dt transient time every fields encoding quantum-pos quantum-vel \
+    mu-scatterer mu-floor mu-ceiling mu-roll mu-roll-sphere mu-roll-scatterer mu-roll-floor mu-roll-ceiling friction plate-friction gravity dt transient time every fields encoding quantum-pos quantum-vel \
     quantum-omega key-interval level seed substrate init max-overlap output checkpoint checkpoint-every resume quiet progress-every \
     scene help version; do
     grep -Eq -- "^ +(-[a-z], )?--$opt( |$)" help.out || missing="$missing --$opt"

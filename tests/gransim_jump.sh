@@ -15,7 +15,8 @@
 # standard errors of their difference (the spread between seeds; a false
 # alarm once in 16,000 per quantity for Gaussian means).  The same again
 # with plate friction on the centre's velocity (--plate-friction centre) at
-# e_n 1, where that law changes the VDF most.
+# e_n 1, where that law changes the VDF most; and with rolling resistance
+# (--mu-roll 0.2) at e_n 1.
 #
 # GRANSIM_JUMP_SEEDS=N and GRANSIM_JUMP_TIME=T make the long form (make
 # check-long runs 16 seeds of 8 s).
@@ -53,23 +54,23 @@ measure() {
     echo "$tg $d $g $sl"
 }
 
-# compare LAW ARGS...: S seeds of the scene with plate friction LAW (and
-# ARGS), jump against skip, four quantities
+# compare TAG LAW ARGS...: S seeds of the scene with plate friction LAW (and
+# ARGS), jump against skip, four quantities; TAG names the files
 compare() {
-    local law=$1 bad=0 seed integ col res mj ms se z
-    shift
+    local tag=$1 law=$2 bad=0 seed integ col res mj ms se z
+    shift 2
     for seed in $(seq 1 "$SEEDS"); do
         for integ in jump skip; do
             "$S" --L 8 --n 63 --substrate sub.gfr --seed "$seed" --transient 0.5 --time "$TIME" --every 0.01 \
-                --plate-friction "$law" "$@" --integrator $integ -q -o "$law-$integ$seed.gfr" 2>"$law-$integ$seed.err" &&
-                measure "$law-$integ$seed" >>"$law-$integ.txt" || { bad=1; diag "$law-$integ$seed.err"; }
+                --plate-friction "$law" "$@" --integrator $integ -q -o "$tag-$integ$seed.gfr" 2>"$tag-$integ$seed.err" &&
+                measure "$tag-$integ$seed" >>"$tag-$integ.txt" || { bad=1; diag "$tag-$integ$seed.err"; }
         done
     done
-    [ $bad -eq 0 ] && [ "$(wc -l <"$law-jump.txt")" -eq "$SEEDS" ] && [ "$(wc -l <"$law-skip.txt")" -eq "$SEEDS" ]
+    [ $bad -eq 0 ] && [ "$(wc -l <"$tag-jump.txt")" -eq "$SEEDS" ] && [ "$(wc -l <"$tag-skip.txt")" -eq "$SEEDS" ]
     ok $? "$law law $*: $SEEDS seeds of $TIME s run and measured with both integrators"
     names=(T_g D "g(sigma)" "VDF tail slope (c 0.5-1.5)")
     for col in 1 2 3 4; do
-        res=$(paste "$law-jump.txt" "$law-skip.txt" | awk -v c=$col -v k="$SEEDS" '
+        res=$(paste "$tag-jump.txt" "$tag-skip.txt" | awk -v c=$col -v k="$SEEDS" '
             { a = $c; b = $(c + 4); sa += a; sb += b; qa += a * a; qb += b * b }
             END {
                 ma = sa / k; mb = sb / k
@@ -79,12 +80,15 @@ compare() {
             }')
         read -r mj ms se z <<<"$res"
         awk -v z="$z" 'BEGIN { exit !(z > -4 && z < 4) }'
-        ok $? "$law law: ${names[$((col - 1))]}: jump $mj, plain $ms, difference $(awk -v z="$z" 'BEGIN { printf "%+.2f", z }') standard errors (se $se, $SEEDS seeds of $TIME s)"
+        ok $? "$tag: ${names[$((col - 1))]}: jump $mj, plain $ms, difference $(awk -v z="$z" 'BEGIN { printf "%+.2f", z }') standard errors (se $se, $SEEDS seeds of $TIME s)"
     done
 }
 
-compare contact
+compare contact contact
 # the centre law where it matters most (the VDF's central peak, Gamma 3.5,
 # e_n 1), and where its plate contacts wake neighbours (gs_sim.c, note)
-compare centre --en 1
+compare centre centre --en 1
+# rolling resistance where it makes a central peak (e_n 1): a contact force
+# like the others, which the energy bound must survive (doc/model.md)
+compare rolling contact --en 1 --mu-roll 0.2
 finish

@@ -59,6 +59,14 @@ static const gt_param params[] = {
     {"mu-scatterer", GT_NUM, NULL, "", "friction sphere-scatterer (default: --mu)", 0, GT_RECORDED, "mu"},
     {"mu-floor", GT_NUM, NULL, "", "friction sphere-floor (default: --mu)", 0, GT_RECORDED, "mu"},
     {"mu-ceiling", GT_NUM, NULL, "", "friction sphere-ceiling (default: --mu)", 0, GT_RECORDED, "mu"},
+    /* rolling resistance (doc/model.md "Rolling resistance"): a shorthand for
+     * the four below; the scene records them only when one is not 0, so
+     * that streams without it read as before */
+    {"mu-roll", GT_NUM, "0", "", "rolling resistance of every surface: a torque mu_r R_r |F_n| against the rolling spin", 0},
+    {"mu-roll-sphere", GT_NUM, NULL, "", "rolling resistance sphere-sphere (default: --mu-roll)", 0, GT_RECORDED, "mu-roll"},
+    {"mu-roll-scatterer", GT_NUM, NULL, "", "rolling resistance sphere-scatterer (default: --mu-roll)", 0, GT_RECORDED, "mu-roll"},
+    {"mu-roll-floor", GT_NUM, NULL, "", "rolling resistance sphere-floor (default: --mu-roll)", 0, GT_RECORDED, "mu-roll"},
+    {"mu-roll-ceiling", GT_NUM, NULL, "", "rolling resistance sphere-ceiling (default: --mu-roll)", 0, GT_RECORDED, "mu-roll"},
     {"friction", GT_STR, "capped", "", "capped: |F_t| <= 0.1 m_t |v_t| / dt, so sliding stops without chatter; pure: the plain Coulomb law", 0, GT_RECORDED, NULL},
     {"plate-friction", GT_STR, "contact", "", "which velocity the floor's and ceiling's friction acts on: contact (the contact point's, v - R w x n: rigid-body mechanics) or centre (the grain's centre, v: gives the paper's VDF peak, not energy-consistent)", 0, GT_RECORDED, NULL},
     {"gravity", GT_NUM, "981", "cm/s^2", "gravitational acceleration", 0, GT_RECORDED, NULL},
@@ -246,6 +254,11 @@ static void resolve(run *r, const gt_opts *o)
     m->mu[GS_SCATTERER] = opt_or(o, "mu-scatterer", mu, 0, 100);
     m->mu[GS_FLOOR] = opt_or(o, "mu-floor", mu, 0, 100);
     m->mu[GS_CEILING] = opt_or(o, "mu-ceiling", mu, 0, 100);
+    double mur = gt_num(o, "mu-roll", 0, 100);
+    m->mu_roll[GS_SPHERE] = opt_or(o, "mu-roll-sphere", mur, 0, 100);
+    m->mu_roll[GS_SCATTERER] = opt_or(o, "mu-roll-scatterer", mur, 0, 100);
+    m->mu_roll[GS_FLOOR] = opt_or(o, "mu-roll-floor", mur, 0, 100);
+    m->mu_roll[GS_CEILING] = opt_or(o, "mu-roll-ceiling", mur, 0, 100);
     const char *fr = gt_str(o, "friction");
     if (!strcmp(fr, "capped")) m->friction = GS_FRICTION_CAPPED;
     else if (!strcmp(fr, "pure")) m->friction = GS_FRICTION_PURE;
@@ -320,6 +333,13 @@ static void resolve(run *r, const gt_opts *o)
     put_num(r, "mu-scatterer", m->mu[GS_SCATTERER]);
     put_num(r, "mu-floor", m->mu[GS_FLOOR]);
     put_num(r, "mu-ceiling", m->mu[GS_CEILING]);
+    if (m->mu_roll[GS_SPHERE] > 0 || m->mu_roll[GS_SCATTERER] > 0 || m->mu_roll[GS_FLOOR] > 0 ||
+        m->mu_roll[GS_CEILING] > 0) {
+        put_num(r, "mu-roll-sphere", m->mu_roll[GS_SPHERE]);
+        put_num(r, "mu-roll-scatterer", m->mu_roll[GS_SCATTERER]);
+        put_num(r, "mu-roll-floor", m->mu_roll[GS_FLOOR]);
+        put_num(r, "mu-roll-ceiling", m->mu_roll[GS_CEILING]);
+    }
     put_str(r, "friction", fr);
     put_str(r, "plate-friction", pf);
     /* jump rounds differently from plain and skip (which give the same bits):
@@ -359,7 +379,8 @@ static void resolve(run *r, const gt_opts *o)
     /* the table says what the scene holds: a parameter of the run left out
      * above would escape the resume's comparison */
     for (const gt_param *p = params; p->key; p++)
-        if ((p->flags & GT_RECORDED) && gt_str(o, p->key) && !gf_scene_get(r->scene, p->key))
+        if ((p->flags & GT_RECORDED) && gt_str(o, p->key) && !gf_scene_get(r->scene, p->key) &&
+            !(!strncmp(p->key, "mu-roll-", 8) && gt_num(o, p->key, 0, 100) == 0)) /* no rolling resistance */
             gt_die("internal error: the run's parameter %s is not recorded in the scene", p->key);
 }
 
