@@ -1,7 +1,8 @@
 # pipelines/Makefile -- the paper's figures 1-11 from scratch, with make.
 #
-#   make -C pipelines [PRESET=quick|paper] [PLATE_FRICTION=contact|centre] [-j N]
+#   make -C pipelines [PRESET=quick|paper] [PLATE_FRICTION=contact|centre] [MU_ROLL=X] [-j N]
 #                                                   every figure and the report
+#   make -C pipelines roll-scan                     rolling resistance: a scan of mu_r at two points
 #   make -C pipelines runs                          the trajectories alone
 #   make -C pipelines jobs                          the simulation job list, one command a line
 #   make -C pipelines report                        OUT/REPORT.md from the data
@@ -53,10 +54,20 @@ endif
 ifeq ($(filter $(PLATE_FRICTION),contact centre),)
 $(error PLATE_FRICTION='$(PLATE_FRICTION)': 'contact' or 'centre')
 endif
+# rolling resistance of every surface (gransim --mu-roll; doc/model.md
+# "Rolling resistance"), 0: none, the paper's model.  A sweep with it is a
+# law of its own, in a folder of its own: out/PRESET[-LAW]-rollX
+MU_ROLL ?= 0
+ifneq ($(shell awk 'BEGIN { v = "$(MU_ROLL)"; exit !(v ~ /^[0-9]*\.?[0-9]+$$/ && v + 0 <= 100) }' && echo ok),ok)
+$(error MU_ROLL='$(MU_ROLL)': a rolling resistance, a number from 0 to 100 such as 0.1)
+endif
+ROLLING := $(shell awk 'BEGIN { exit !("$(MU_ROLL)" + 0 > 0) }' && echo yes)
+ROLL_ARGS := $(if $(ROLLING), --mu-roll $(MU_ROLL))
+ROLL_SUFFIX := $(if $(ROLLING),-roll$(MU_ROLL))
 ifeq ($(PLATE_FRICTION),contact)
-OUT ?= out/$(PRESET)
+OUT ?= out/$(PRESET)$(ROLL_SUFFIX)
 else
-OUT ?= out/$(PRESET)-$(PLATE_FRICTION)
+OUT ?= out/$(PRESET)-$(PLATE_FRICTION)$(ROLL_SUFFIX)
 endif
 # absolute, so that a checkpoint's paths hold from any directory
 override OUT := $(abspath $(OUT))
@@ -109,7 +120,7 @@ sub_of = $(OUT)/subs$(if $(2),-$(2))/sub-$(1).gfr
 # run_template NAME,A,EN,N,R,EXTRA,TIME,BOX
 define run_template
 RUNS += $(1)
-$(call write_if_changed,$(OUT)/args/$(1).args,--L $(call box_L,$(8)) --n $(4) --amplitude $(2) --freq $(FREQ) --en $(3) $(6) --plate-friction $(PLATE_FRICTION) --transient $(TRANSIENT) --time $(7) --every $(EVERY) --seed $(5))
+$(call write_if_changed,$(OUT)/args/$(1).args,--L $(call box_L,$(8)) --n $(4) --amplitude $(2) --freq $(FREQ) --en $(3) $(6) --plate-friction $(PLATE_FRICTION)$(ROLL_ARGS) --transient $(TRANSIENT) --time $(7) --every $(EVERY) --seed $(5))
 $(OUT)/runs/$(1).gfr: $(call sub_of,$(5),$(8)) $(OUT)/args/$(1).args $(SIM_STAMP)
 	@mkdir -p $$(@D)
 	sh run.sh $(GRANSIM) $$@ $(call sub_of,$(5),$(8)) $(OUT)/args/$(1).args $(CHECKPOINT_EVERY)
@@ -399,7 +410,7 @@ $(FIG)/figE2.png: $(FIG)/figE2.dat plot/vacf.gp
 	$(GP) -e "data='$<'; labels='$(LAW_LABEL)'; $(FIGARGS_E2)" plot/$(FIGGP_E2) > $@.tmp && mv $@.tmp $@
 
 # ---- the report --------------------------------------------------------------
-LAW_LABEL := \"plate friction: $(PLATE_FRICTION)\"
+LAW_LABEL := \"plate friction: $(PLATE_FRICTION)$(if $(ROLLING),$(comma) rolling resistance $(MU_ROLL))\"
 REPORT_DEPS := $(FIG)/fig3.dat $(FIG)/fig4.dat $(FIG)/fig5.dat $(FIG)/fig6.dat $(FIG)/fig7.dat $(FIG)/fig8.dat \
   $(FIG)/fig9.dat $(FIG)/fig10.dat $(FIG)/fig11.dat $(FIG)/fig2.dat $(TABLES) $(TRANGE_TABLES) \
   $(if $(EFIGURES),$(FIG)/figE1.dat $(FIG)/figE2.dat $(EINSTEIN_POINTS:%=$(OUT)/tables/D-%.txt) $(EFITS))
@@ -439,6 +450,32 @@ $(COMPARE)/fig$(1)-laws.png: $(OUT_CONTACT)/figs/fig$(1).dat $(OUT_CENTRE)/figs/
 endef
 $(foreach k,$(COMPARE_FIGS),$(eval $(call compare_template,$(k))))
 
+# ---- rolling resistance: a scan of mu_r at two points ------------------------------
+# The points where the paper shows a strong central peak of the VDF and the
+# contact law gives none (Gamma 3.5, e_n 1 and Gamma 7.2, e_n 0.36, phi low),
+# each mu_r of ROLL_SCAN (the preset's) a sweep folder of its own (out/PRESET
+# for 0, so the contact sweep's runs count), the point's runs and tables made
+# there by a make of its own; then the table and figure in out/PRESET-rollscan.
+ROLL_POINTS := $(G1)-e1.0-n$(PHI_LOW) $(G2)-e0.36-n$(PHI_LOW)
+LAW_SUFFIX := $(if $(filter-out contact,$(PLATE_FRICTION)),-$(PLATE_FRICTION))
+roll_out = $(abspath out/$(PRESET)$(LAW_SUFFIX)$(if $(filter-out 0,$(1)),-roll$(1)))
+ROLL_SCAN_DIR := $(abspath out/$(PRESET)$(LAW_SUFFIX)-rollscan)
+ROLL_TABLES = $(foreach p,$(ROLL_POINTS),$(1)/tables/vdf-$(p).txt $(1)/tables/D-$(p).txt $(1)/tables/tails-$(p).txt)
+roll-scan:
+	$(foreach m,$(ROLL_SCAN),$(MAKE) MU_ROLL=$(m) OUT=$(call roll_out,$(m)) REPORT=$(call roll_out,$(m))/REPORT.md roll-points &&) true
+	$(MAKE) roll-scan-only
+roll-points: $(call ROLL_TABLES,$(OUT))
+roll-scan-only: $(ROLL_SCAN_DIR)/scan.png
+$(ROLL_SCAN_DIR)/scan.dat: scan.sh $(foreach m,$(ROLL_SCAN),$(call ROLL_TABLES,$(call roll_out,$(m))))
+	@mkdir -p $(@D)
+	sh scan.sh "$(ROLL_POINTS)" $(foreach m,$(ROLL_SCAN),$(m)=$(call roll_out,$(m))) > $@.tmp && mv $@.tmp $@
+$(ROLL_SCAN_DIR)/scan.png: $(ROLL_SCAN_DIR)/scan.dat plot/scan.gp
+	$(label_sh); $(GP) -e "data='$<'; labels='$(foreach p,$(ROLL_POINTS),\"$$(label $(p))\")'; \
+	  x0=$(ROLL_X0); title='rolling resistance μ_r on every surface, plate friction $(PLATE_FRICTION), $(words $(REALISATIONS)) realisations of $(TRANSIENT) + $(TIME) s'" \
+	  plot/scan.gp > $@.tmp && mv $@.tmp $@
+# where mu_r = 0 is drawn on the scan's log axis
+ROLL_X0 ?= 0.001
+
 # ---- committing results: a deliberate step ---------------------------------------
 # make results copies what compare made (tables, figures with their data,
 # the reports) into the tracked folder results/, stamped with the commit and
@@ -457,7 +494,7 @@ help:
 	@sed -n '3,/^$$/p' Makefile | sed -n '/^#   make/,/^#$$/p' | sed 's/^# \{0,1\}//'
 
 comma := ,
-.PHONY: all runs jobs report compare compare-only results results-law help clean
+.PHONY: all runs jobs report compare compare-only results results-law help clean roll-scan roll-points roll-scan-only
 
 runs: $(RUN_FILES)
 

@@ -2,7 +2,8 @@
 # The figure pipeline's make variables, checked before anything is made: an
 # unknown preset or plate-friction law stops make at once (status 2, no
 # folder left behind); "center" is "centre", so one law has one sweep
-# folder; a dry run (make -n) and make help write nothing; the smoke
+# folder; MU_ROLL is a number, 0 the sweep without it, another a folder of
+# its own; a dry run (make -n) and make help write nothing; the smoke
 # preset's numbers are not copied into the tracked results folder.
 . "$(dirname "$0")/tap.bash"
 TOP=$(cd "$(dirname "$0")/.." && pwd)
@@ -28,6 +29,21 @@ b=$($M PRESET=smoke PLATE_FRICTION=centre -n jobs 2>&1 | grep -o 'out/smoke-cent
 $M PRESET=smoke PLATE_FRICTION=center OUT="$tmp/h" jobs >/dev/null 2>&1
 [ "$a" = "out/smoke-centre/runs" ] && [ "$a" = "$b" ] && grep -q -- '--plate-friction centre' "$tmp"/h/args/G3.5-e1.0-n10-r1.args
 ok $? "PLATE_FRICTION=center is the centre law, in its one folder ($a)"
+# rolling resistance: a number, checked first; 0 is the model without it
+# (the same args, so no sweep reruns), another value a folder of its own
+for bad in abc -1 1e; do
+    $M PRESET=smoke MU_ROLL="$bad" OUT="$tmp/r" all >out.txt 2>err.txt
+    s=$?
+    [ $s -eq 2 ] && grep -q "MU_ROLL='$bad': a rolling resistance" err.txt && [ ! -e "$tmp/r" ]
+    ok $? "MU_ROLL='$bad' stops make at once (status $s)"
+done
+$M PRESET=smoke OUT="$tmp/r0" jobs >/dev/null 2>&1 && $M PRESET=smoke MU_ROLL=0 OUT="$tmp/r1" jobs >/dev/null 2>&1 &&
+    diff -r "$tmp/r0/args" "$tmp/r1/args" >/dev/null
+ok $? "MU_ROLL=0 gives the same run arguments as no MU_ROLL (no rerun of a sweep)"
+r=$($M PRESET=smoke MU_ROLL=0.3 -n jobs 2>&1 | grep -o 'out/smoke-roll0.3/runs' | sort -u)
+$M PRESET=smoke MU_ROLL=0.3 OUT="$tmp/r2" jobs >/dev/null 2>&1
+[ "$r" = out/smoke-roll0.3/runs ] && grep -q -- '--plate-friction contact --mu-roll 0.3 --transient' "$tmp"/r2/args/G3.5-e1.0-n10-r1.args
+ok $? "MU_ROLL=0.3 runs with --mu-roll 0.3, in its own folder ($r)"
 $M PRESET=smoke OUT="$tmp/c" -n all >plan.txt 2>&1
 s=$?
 [ $s -eq 0 ] && grep -q 'bin/gransim' plan.txt && [ ! -e "$tmp/c" ]

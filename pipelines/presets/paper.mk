@@ -39,3 +39,6 @@ BIG_REALISATIONS := 21 22 23 24 25 26 27 28 29 30
 LONG_MSD_MAX_LAG := 40
 VACF_MAX_LAG := 20
 EINSTEIN_FITS := 2:8 8:20 20:40
+# the rolling-resistance scan (make roll-scan): mu_r of every surface,
+# 0 to 1 on a log scale
+ROLL_SCAN := 0 0.003 0.01 0.03 0.1 0.3 1

@@ -30,3 +30,5 @@ BIG_REALISATIONS := 21 22
 LONG_MSD_MAX_LAG := 5
 VACF_MAX_LAG := 2
 EINSTEIN_FITS := 0.5:2 2:5
+# the rolling-resistance scan (make roll-scan)
+ROLL_SCAN := 0 0.03 0.3

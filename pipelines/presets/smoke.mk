@@ -27,3 +27,5 @@ LONG_MSD_MAX_LAG := 0.3
 VACF_MAX_LAG := 0.1
 EINSTEIN_FITS := 0.03:0.1 0.1:0.3
 TAIL_RANGES := 0.5:1.5:1.5:3.5 0.3:1.2:1.2:3
+# the rolling-resistance scan (make roll-scan)
+ROLL_SCAN := 0 0.3
