@@ -3,6 +3,7 @@
 #   make -C pipelines [PRESET=quick|paper] [PLATE_FRICTION=contact|centre] [MU_ROLL=X] [-j N]
 #                                                   every figure and the report
 #   make -C pipelines roll-scan                     rolling resistance: a scan of mu_r at two points
+#   make -C pipelines compare [COMPARE_ROLL=X]      the laws side by side (a third: contact with mu_r X)
 #   make -C pipelines runs                          the trajectories alone
 #   make -C pipelines jobs                          the simulation job list, one command a line
 #   make -C pipelines report                        OUT/REPORT.md from the data
@@ -429,24 +430,34 @@ $(REPORT): $(REPORT_DEPS) report.sh
 # sweep is made (or found made) by a make of its own.
 OUT_CONTACT ?= $(abspath out/$(PRESET))
 OUT_CENTRE ?= $(abspath out/$(PRESET)-centre)
+# a third law beside them: the contact law with rolling resistance
+# COMPARE_ROLL on every surface (make compare COMPARE_ROLL=X); empty, the two
+COMPARE_ROLL ?=
+OUT_ROLL ?= $(abspath out/$(PRESET)-roll$(COMPARE_ROLL))
 COMPARE ?= $(abspath out/$(PRESET)-compare)
 COMPARE_FIGS := 2 3 4 5 6 7 8 9 10 11 $(if $(EFIGURES),E1 E2)
-GP2 := gnuplot -e "set terminal pngcairo enhanced size 1500,640 font ',11'"
-GP2TALL := gnuplot -e "set terminal pngcairo enhanced size 1200,1100 font ',11'"
+# the laws compared: name=folder, and their figures' data and legends
+COMPARE_LAWS := contact=$(OUT_CONTACT) centre=$(OUT_CENTRE) $(if $(COMPARE_ROLL),contact-roll$(COMPARE_ROLL)=$(OUT_ROLL))
+COMPARE_OUTS := $(OUT_CONTACT) $(OUT_CENTRE) $(if $(COMPARE_ROLL),$(OUT_ROLL))
+COMPARE_LABELS := \"plate friction: contact\" \"plate friction: centre\" $(if $(COMPARE_ROLL),\"plate friction: contact + rolling resistance $(COMPARE_ROLL)\")
+NCOMPARE := $(words $(COMPARE_OUTS))
+GP2 := gnuplot -e "set terminal pngcairo enhanced size $(if $(COMPARE_ROLL),2200,1500),640 font ',11'"
+GP2TALL := gnuplot -e "set terminal pngcairo enhanced size 1200,$(if $(COMPARE_ROLL),1600,1100) font ',11'"
 compare:
 	$(MAKE) PLATE_FRICTION=contact OUT=$(OUT_CONTACT) REPORT=$(OUT_CONTACT)/REPORT.md all
 	$(MAKE) PLATE_FRICTION=centre OUT=$(OUT_CENTRE) REPORT=$(OUT_CENTRE)/REPORT.md all
+	$(if $(COMPARE_ROLL),$(MAKE) PLATE_FRICTION=contact MU_ROLL=$(COMPARE_ROLL) OUT=$(OUT_ROLL) REPORT=$(OUT_ROLL)/REPORT.md all)
 	$(MAKE) compare-only
 compare-only: $(COMPARE)/REPORT.md $(COMPARE_FIGS:%=$(COMPARE)/fig%-laws.png)
-$(COMPARE)/REPORT.md: report.sh $(OUT_CONTACT)/REPORT.md $(OUT_CENTRE)/REPORT.md
+$(COMPARE)/REPORT.md: report.sh $(COMPARE_OUTS:%=%/REPORT.md)
 	@mkdir -p $(@D)
-	$(REPORT_ENV) sh report.sh "contact=$(OUT_CONTACT)" "centre=$(OUT_CENTRE)" > $@.tmp && mv $@.tmp $@
-# compare_template K: figure K of both laws side by side
+	$(REPORT_ENV) sh report.sh $(foreach l,$(COMPARE_LAWS),"$(l)") > $@.tmp && mv $@.tmp $@
+# compare_template K: figure K of the laws side by side
 define compare_template
-$(COMPARE)/fig$(1)-laws.png: $(OUT_CONTACT)/figs/fig$(1).dat $(OUT_CENTRE)/figs/fig$(1).dat plot/$(FIGGP_$(1))
+$(COMPARE)/fig$(1)-laws.png: $(COMPARE_OUTS:%=%/figs/fig$(1).dat) plot/$(FIGGP_$(1))
 	@mkdir -p $$(@D)
-	$(if $(filter 3 4,$(1)),$(GP2TALL),$(GP2)) -e "data='$(OUT_CONTACT)/figs/fig$(1).dat $(OUT_CENTRE)/figs/fig$(1).dat'; \
-	  labels='\"plate friction: contact\" \"plate friction: centre\"'; $(FIGARGS_$(1))" plot/$(FIGGP_$(1)) > $$@.tmp && mv $$@.tmp $$@
+	$(if $(filter 3 4,$(1)),$(GP2TALL),$(GP2)) -e "data='$(COMPARE_OUTS:%=%/figs/fig$(1).dat)'; \
+	  labels='$(COMPARE_LABELS)'; $(FIGARGS_$(1))" plot/$(FIGGP_$(1)) > $$@.tmp && mv $$@.tmp $$@
 endef
 $(foreach k,$(COMPARE_FIGS),$(eval $(call compare_template,$(k))))
 
@@ -483,7 +494,7 @@ ROLL_X0 ?= 0.001
 # built from, when the sweep ran from another checkout.
 SIM_COMMIT ?= $(shell git rev-parse --short HEAD 2>/dev/null)
 results: compare
-	sh results.sh "$(RESULTS)" "$(PRESET)" "$(SIM_COMMIT)" "$(COMPARE)" "contact=$(OUT_CONTACT)" "centre=$(OUT_CENTRE)"
+	sh results.sh "$(RESULTS)" "$(PRESET)" "$(SIM_COMMIT)" "$(COMPARE)" $(foreach l,$(COMPARE_LAWS),"$(l)")
 # one law's results alone (PLATE_FRICTION, OUT), while the other's sweep runs
 results-law:
 	$(MAKE) REPORT=$(abspath $(OUT))/REPORT.md all

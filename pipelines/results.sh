@@ -11,7 +11,8 @@
 # COMPARE "-" copies the laws given and no comparison (`make results-law`:
 # one law's sweep finished before the other's).
 #
-# RESULTS/PRESET/ (contact law) and RESULTS/PRESET-LAW/ get one law each;
+# RESULTS/PRESET/ (contact law) and RESULTS/PRESET-LAW/ get one law each
+# (RESULTS/PRESET-rollX/ the contact law with rolling resistance X);
 # RESULTS/REPORT.md and RESULTS/compare/ the comparison for the paper preset
 # (for another, RESULTS/PRESET-compare/ with its report inside).  The notes
 # file of the preset in notes/, written by hand, is appended to the
@@ -49,7 +50,11 @@ swap_in() { rm -rf "$2"; mv "$1" "$2"; }
 
 for a in "$@"; do
     law=${a%%=*} out=${a#*=}
-    if [ "$law" = contact ]; then dest=$res/$preset; else dest=$res/$preset-$law; fi
+    case $law in
+    contact) dest=$res/$preset ;;
+    contact-roll*) dest=$res/$preset-${law#contact-} ;; # as its sweep folder: PRESET-rollX
+    *) dest=$res/$preset-$law ;;
+    esac
     rm -rf "$dest.tmp"
     mkdir -p "$dest.tmp/figs" "$dest.tmp/tables"
     cp "$out"/figs/*.png "$out"/figs/*.dat "$dest.tmp/figs/"
