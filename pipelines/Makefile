@@ -3,6 +3,7 @@
 #   make -C pipelines [PRESET=quick|paper] [PLATE_FRICTION=contact|centre] [MU_ROLL=X] [-j N]
 #                                                   every figure and the report
 #   make -C pipelines roll-scan                     rolling resistance: a scan of mu_r at two points
+#   make -C pipelines results-scan                  copy the scan into results/, for committing
 #   make -C pipelines compare [COMPARE_ROLL=X]      the laws side by side (a third: contact with mu_r X)
 #   make -C pipelines runs                          the trajectories alone
 #   make -C pipelines jobs                          the simulation job list, one command a line
@@ -486,6 +487,21 @@ $(ROLL_SCAN_DIR)/scan.png: $(ROLL_SCAN_DIR)/scan.dat plot/scan.gp
 	  plot/scan.gp > $@.tmp && mv $@.tmp $@
 # where mu_r = 0 is drawn on the scan's log axis
 ROLL_X0 ?= 0.001
+# the scan's products into the tracked results (a deliberate step, as make
+# results): the table, the figure and each mu_r's point tables, stamped
+ROLL_RESULTS := $(RESULTS)/$(PRESET)$(LAW_SUFFIX)-rollscan
+results-scan: $(ROLL_SCAN_DIR)/scan.png
+	rm -rf $(ROLL_RESULTS).tmp && mkdir -p $(ROLL_RESULTS).tmp
+	cp $(ROLL_SCAN_DIR)/scan.dat $(ROLL_SCAN_DIR)/scan.png $(ROLL_RESULTS).tmp/
+	$(foreach m,$(ROLL_SCAN),mkdir -p $(ROLL_RESULTS).tmp/tables/mu$(m) && \
+	  cp $(foreach p,$(ROLL_POINTS),$(foreach t,vdf D tails,$(call roll_out,$(m))/tables/$(t)-$(p).txt)) $(ROLL_RESULTS).tmp/tables/mu$(m)/ &&) true
+	{ echo "preset: $(PRESET)"; echo "plate friction: $(PLATE_FRICTION)"; echo "mu_r scanned: $(ROLL_SCAN)"; \
+	  echo "points: $(ROLL_POINTS), realisations $(REALISATIONS) each"; \
+	  echo "simulator built from commit: $(SIM_COMMIT)"; \
+	  echo "copied by commit: $$(git rev-parse --short HEAD 2>/dev/null), $$(date -u +%Y-%m-%dT%H:%MZ)"; \
+	  echo "a run's command: $$(grep -h -m1 '^# history: gransim' $(call roll_out,$(lastword $(ROLL_SCAN)))/tables/vdf-$(firstword $(ROLL_POINTS)).txt | sed 's/^# history: //')"; \
+	} > $(ROLL_RESULTS).tmp/STAMP
+	rm -rf $(ROLL_RESULTS) && mv $(ROLL_RESULTS).tmp $(ROLL_RESULTS)
 
 # ---- committing results: a deliberate step ---------------------------------------
 # make results copies what compare made (tables, figures with their data,
@@ -505,7 +521,7 @@ help:
 	@sed -n '3,/^$$/p' Makefile | sed -n '/^#   make/,/^#$$/p' | sed 's/^# \{0,1\}//'
 
 comma := ,
-.PHONY: all runs jobs report compare compare-only results results-law help clean roll-scan roll-points roll-scan-only
+.PHONY: all runs jobs report compare compare-only results results-law help clean roll-scan roll-points roll-scan-only results-scan
 
 runs: $(RUN_FILES)
 

@@ -12,7 +12,7 @@ xv(m) = (m == 0 ? x0 : m)
 set xtics add ("0" x0)
 np = words(labels)
 set ylabel "P(0) / P_G(0)"
-set key top left
+set key top left Left reverse font ",9" samplen 2
 plot for [k=1:np] data index (k - 1) using (xv($1)):3:4 with yerrorlines pt 7 lc k title word(labels, k), \
      1 with lines dt 2 lc "black" notitle, 1.2 with lines dt 3 lc "grey" title "1.2: the report's strong peak"
 set key off
