@@ -221,4 +221,43 @@ void gt_table_header(FILE *f, int argc, char **argv, const gt_group *groups, int
  * parameters when the table has them. */
 void gt_write_opts(const gt_opts *o, gf_write_opts *w);
 
+
+/* ---- Ensembles (gt_ensemble.c) ----
+ * Realisations combined into one table share every physical parameter of
+ * their scenes; only the keys gt_scene_key_may_differ names may differ
+ * (seed, substrate, the recorded length, storage: the list and why are in
+ * gt_ensemble.c and msd(1)).  A difference is refused, exit 1, naming the
+ * key and both inputs, unless --mixed (GT_MIXED_PARAM) allows it; the
+ * header then says which keys differ and lists every value. */
+#define GT_MIXED_PARAM \
+    {"mixed", GT_FLAG, NULL, "", "allow realisations whose physical scene parameters differ (listed in the header)", 0}
+typedef struct {
+    int n;                  /* realisations */
+    const gt_group *groups; /* their files (NULL for fitdiff's tables) */
+    char **label;           /* each one's name in messages */
+    gf_scene **scene;       /* each one's scene, NULL until known */
+    int mixed, warned;
+} gt_ensemble;
+/* 1 for a scene key whose value may differ between realisations. */
+int gt_scene_key_may_differ(const char *key);
+/* Over n realisations (groups may be NULL: then call gt_ensemble_labels). */
+void gt_ensemble_init(gt_ensemble *e, const gt_group *groups, int n, int mixed);
+void gt_ensemble_labels(gt_ensemble *e, const char *const *labels);
+/* Read the scene of every realisation not read from stdin and compare them
+ * (before any frame is read: a refusal costs nothing).  Exits 1 on a
+ * difference (without --mixed) or an unreadable input. */
+void gt_ensemble_open(gt_ensemble *e);
+/* Realisation k's scene, as its reader has it: kept (a copy) and compared
+ * with the others known.  Call when each realisation is opened. */
+void gt_ensemble_add(gt_ensemble *e, int k, const gf_scene *scene);
+void gt_ensemble_free(gt_ensemble *e);
+/* The '#' header of a combined table (gt_table_header's, for several
+ * scenes): program, command, every input with its seed and substrate, a
+ * '# mixed:' line naming the physical keys that differ, the scene lines (a
+ * key that differs as "by realisation: V1, V2, ..."), every realisation's
+ * history, and the columns. */
+void gt_ensemble_header(FILE *f, int argc, char **argv, const gt_ensemble *e, const char *columns);
+
+
+
 #endif

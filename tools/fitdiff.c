@@ -44,6 +44,7 @@ static const gt_param params[] = {
     {"intercept", GT_FLAG, NULL, "", "fit MSD = 4 D t + c instead of MSD = 4 D t", 0},
     {"per-grain", GT_STR, NULL, "", "msd --per-grain table: the error of D from the spread between grains", 0},
     {"slope-tolerance", GT_NUM, "0.1", "", "warn when the log-log slope is farther than this from 1", 0},
+    GT_MIXED_PARAM,
     {NULL}};
 
 static const gt_tool tool = {
@@ -68,6 +69,11 @@ typedef struct {
     char *command;     /* the command line that made the table */
     char *columns;     /* its "# columns:" line, names with units */
     char *own_name;    /* name, when made here (a realisation of an ensemble table) */
+    /* what identifies the table, for --per-grain (check_per_grain) */
+    int per_grain;     /* it has msd --per-grain's "# per-grain:" line */
+    char *inputs;      /* its "# input..." lines, joined */
+    char *window, *dt, *grains; /* its "# window:", "# dt:", "# grains:" values */
+    size_t history;    /* history lines of the trajectory (before the table's own command) */
 } table;
 
 static double cell(const table *t, size_t r, size_t c) { return t->v[r * t->cols + c]; }
@@ -84,8 +90,29 @@ static int parse_number(const char *s, double *v)
     return 0;
 }
 
+static char *keep(char *old, const char *v)
+{
+    free(old);
+    char *s = strdup(v);
+    if (!s) gt_die("out of memory");
+    return s;
+}
+
 static void header_line(table *t, const char *line)
 {
+    if (!strncmp(line, "# per-grain:", 12)) t->per_grain = 1;
+    else if (!strncmp(line, "# window: ", 10)) t->window = keep(t->window, line + 10);
+    else if (!strncmp(line, "# dt: ", 6)) t->dt = keep(t->dt, line + 6);
+    else if (!strncmp(line, "# grains: ", 10)) t->grains = keep(t->grains, line + 10);
+    else if (!strncmp(line, "# input", 7)) {
+        size_t a = t->inputs ? strlen(t->inputs) : 0, b = strlen(line);
+        char *s = realloc(t->inputs, a + b + 2);
+        if (!s) gt_die("out of memory");
+        memcpy(s + a, line, b);
+        s[a + b] = '\n';
+        s[a + b + 1] = 0;
+        t->inputs = s;
+    }
     /* provenance travels: keep the trajectory's scene and history, and the
      * command that made this table as one more history line */
     if (!strncmp(line, "# scene: ", 9)) {
@@ -165,6 +192,7 @@ static void read_table(table *t, const char *path)
     }
     if (ferror(f)) gt_die("%s: %s", t->name, strerror(errno));
     free(line);
+    t->history = gf_scene_history_count(t->scene);
     if (t->command) {
         /* the table's own making, after the trajectory's history */
         size_t hl = strlen(t->command) + (t->producer ? strlen(t->producer) : 0) + 32;
@@ -192,6 +220,10 @@ static void table_free(table *t)
     free(t->command);
     free(t->columns);
     free(t->own_name);
+    free(t->inputs);
+    free(t->window);
+    free(t->dt);
+    free(t->grains);
     gf_scene_free(t->scene);
 }
 
@@ -239,6 +271,70 @@ static int split_ensemble(const table *t, table **out)
     }
     *out = v;
     return K;
+}
+
+/* ---- the per-grain table --------------------------------------------------- */
+
+static const char *or_none(const char *s) { return s ? s : "(none)"; }
+
+static int differ(const char *a, const char *b) { return (a == NULL) != (b == NULL) || (a && strcmp(a, b)); }
+
+/* --per-grain must be what msd --per-grain wrote in the same run as the
+ * table fitted: a per-grain table (its "# per-grain:" line, columns
+ * msd_g0 msd_g1 ...), of the same input (inputs, scene and trajectory
+ * history), window and grains, with the same lags.  Any other table gives
+ * a D-stderr that looks right and is not (the plain msd table read as one
+ * gives "3 grains": lag, MSD, stderr and samples).  A table without any
+ * header (made by hand) cannot be checked but for its lags: a note says so. */
+static void check_per_grain(const table *pg, const table *t)
+{
+    if (!pg->producer && !pg->columns) {
+        gt_warn("note: %s has no '#' header: it cannot be checked to be the per-grain table of %s, only its lags",
+                pg->name, t->name);
+        return;
+    }
+    if (!pg->per_grain)
+        gt_die("%s: not a per-grain table (no '# per-grain:' line; columns %s): give the file that msd --per-grain "
+               "FILE wrote with %s", pg->name, or_none(pg->columns), t->name);
+    size_t K = pg->cols - 1, k = 0;
+    char *copy = strdup(or_none(pg->columns)), *save = NULL;
+    if (!copy) gt_die("out of memory");
+    int good = 1;
+    for (char *tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save), k++) {
+        if (k == 0) good &= !strcmp(tok, "lag[s]");
+        else good &= !strncmp(tok, "msd_", 4) && strstr(tok, "g") && strstr(tok, "[cm^2]");
+    }
+    free(copy);
+    if (!good || k != K + 1)
+        gt_die("%s: columns '%s' do not name %zu data columns as lag[s] msd_g0[cm^2] ... (msd --per-grain)", pg->name,
+               or_none(pg->columns), K);
+    if (!t->producer && !t->columns) return; /* nothing to compare it with but the lags */
+    const char *key = NULL;
+    int same_hist = pg->history == t->history;
+    for (size_t i = 0; same_hist && i < t->history; i++)
+        same_hist = !strcmp(gf_scene_history(pg->scene, i), gf_scene_history(t->scene, i));
+    int same_scene = gf_scene_same(pg->scene, t->scene, &key);
+    if (!same_scene || differ(pg->inputs, t->inputs) || !same_hist) {
+        if (!same_scene && key)
+            gt_die("%s: not the per-grain table of %s: scene parameter '%s' is %s there, %s here", pg->name, t->name, key,
+                   gf_scene_get(t->scene, key) ? gf_scene_get(t->scene, key) : "(absent)",
+                   gf_scene_get(pg->scene, key) ? gf_scene_get(pg->scene, key) : "(absent)");
+        gt_die("%s: not the per-grain table of %s: made from another input (its '# input' and '# history' lines "
+               "differ)", pg->name, t->name);
+    }
+    if (differ(pg->window, t->window) || differ(pg->dt, t->dt))
+        gt_die("%s: not the per-grain table of %s: window %s (frame interval %s s) where %s has %s (%s s)", pg->name,
+               t->name, or_none(pg->window), or_none(pg->dt), t->name, or_none(t->window), or_none(t->dt));
+    if (t->grains && pg->grains && strcmp(t->grains, pg->grains))
+        gt_die("%s: not the per-grain table of %s: grains %s where %s has %s", pg->name, t->name, pg->grains, t->name,
+               t->grains);
+    if (pg->rows != t->rows)
+        gt_die("%s: %zu lags where %s has %zu: not the per-grain table of this msd output", pg->name, pg->rows,
+               t->name, t->rows);
+    for (size_t r = 0; r < t->rows; r++)
+        if (fabs(cell(pg, r, 0) - cell(t, r, 0)) > LAG_REL * cell(t, r, 0))
+            gt_die("%s:%ld: lag %.17g where %s:%ld has %.17g: not the per-grain table of this msd output", pg->name,
+                   pg->line[r], cell(pg, r, 0), t->name, t->line[r], cell(t, r, 0));
 }
 
 /* ---- fitting ---------------------------------------------------------------- */
@@ -310,6 +406,18 @@ int main(int argc, char **argv)
         tb = parts;
         R = nparts;
     }
+    /* several tables are realisations of one system: the same physics */
+    if (gt_flag(&o, "mixed") && R < 2) gt_usage("--mixed goes with several tables (realisations)");
+    gt_ensemble ens;
+    gt_ensemble_init(&ens, NULL, R, gt_flag(&o, "mixed"));
+    {
+        const char **labels = calloc((size_t)R, sizeof *labels);
+        if (!labels) gt_die("out of memory");
+        for (int k = 0; k < R; k++) labels[k] = tb[k].name;
+        gt_ensemble_labels(&ens, labels);
+        free(labels);
+    }
+    for (int k = 0; k < R; k++) gt_ensemble_add(&ens, k, tb[k].scene);
     /* the window, in rows of the first table */
     size_t r0 = 0, r1;
     double slack_lo = fabs(from) * 1e-9, slack_hi = fabs(to) * 1e-9;
@@ -405,6 +513,7 @@ int main(int argc, char **argv)
     } else if (pgpath) {
         table pg;
         read_table(&pg, pgpath);
+        check_per_grain(&pg, &tb[0]);
         if (pg.cols < 3) gt_die("%s: %zu columns: expected lag and at least two grains (msd --per-grain)", pg.name, pg.cols);
         size_t s = 0;
         while (s < pg.rows && fabs(cell(&pg, s, 0) - x[0]) > LAG_REL * x[0]) s++;
@@ -462,15 +571,7 @@ int main(int argc, char **argv)
 
     gt_output out;
     FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
-    gt_group *groups = calloc((size_t)R, sizeof *groups);
-    char **names = calloc((size_t)R, sizeof *names);
-    if (!groups || !names) gt_die("out of memory");
-    for (int k = 0; k < R; k++) {
-        names[k] = (char *)tb[k].name;
-        groups[k].paths = &names[k];
-        groups[k].n = 1;
-    }
-    gt_table_header(fp, argc, argv, groups, R, tb[0].scene,
+    gt_ensemble_header(fp, argc, argv, &ens,
                     "D[cm^2/s] D_stderr[cm^2/s] intercept[cm^2] intercept_stderr[cm^2] chi2_reduced slope from[s] to[s] "
                     "points");
     fprintf(fp, "# model: %s\n", intercept ? "MSD = 4 D t + c" : "MSD = 4 D t");
@@ -492,8 +593,9 @@ int main(int argc, char **argv)
     fprintf(fp, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %zu\n", F.D, D_err, F.c, c_err, F.chi2_red, slope,
             x[0], x[n - 1], n);
     gt_text_close(fp, &out);
+    gt_ensemble_free(&ens);
     for (int k = 0; k < R; k++) table_free(&tb[k]);
-    free(tb), free(groups), free(names), free(start);
+    free(tb), free(start);
     free(x), free(y), free(w), free(yk), free(Dk), free(ck);
     gt_opts_free(&o);
     return 0;

@@ -63,6 +63,7 @@ static const gt_param params[] = {
     {"direct", GT_FLAG, NULL, "", "direct O(T^2) sum instead of the FFT (for checking)", 0},
     {"stream", GT_FLAG, NULL, "", "bounded memory: log-spaced lags by a multiple-tau scheme", 0},
     {"ensemble", GT_FLAG, NULL, "", "each argument (or comma-joined file group) is one realisation", 0},
+    GT_MIXED_PARAM,
     {"per-grain", GT_STR, NULL, "", "also write each grain's MSD at every lag to this file", 0},
     {"vacf", GT_FLAG, NULL, "", "the velocity autocorrelation <v(t0).v(t0+tau)> of the horizontal velocity instead, from lag 0, with half its running integral (the Green-Kubo D)", 0},
     {"max-memory", GT_NUM, "4096", "MB", "refuse to hold more positions than this (full modes)", 0},
@@ -723,7 +724,7 @@ static void summary(FILE *fp, const config *c, const result *res, int R, int ens
 }
 
 static void write_per_grain(const char *path, const config *c, const result *res, int R, const table *tb,
-                            int argc, char **argv, const gt_group *groups, int ng)
+                            int argc, char **argv, const gt_ensemble *ens)
 {
     gt_output out;
     FILE *fp = gt_text_open(path, &out);
@@ -737,7 +738,7 @@ static void write_per_grain(const char *path, const config *c, const result *res
             if (R > 1) p += sprintf(p, " msd_r%d_g%u[cm^2]", k, i);
             else p += sprintf(p, " msd_g%u[cm^2]", i);
         }
-    gt_table_header(fp, argc, argv, groups, ng, res[0].scene, names);
+    gt_ensemble_header(fp, argc, argv, ens, names);
     free(names);
     fprintf(fp, "# per-grain: each grain's MSD averaged over the time origins%s\n",
             R > 1 ? "; columns by realisation, then grain" : "");
@@ -776,14 +777,19 @@ int main(int argc, char **argv)
     int ng;
     gt_group *groups = gt_groups(o.args, o.nargs, ensemble, &ng);
     if (ensemble && ng < 2) gt_usage("--ensemble needs at least 2 realisations (errors come from their spread)");
+    if (gt_flag(&o, "mixed") && !ensemble) gt_usage("--mixed goes with --ensemble");
+    gt_ensemble ens;
+    gt_ensemble_init(&ens, groups, ng, gt_flag(&o, "mixed"));
+    gt_ensemble_open(&ens); /* a mixed ensemble is refused before any frame is read */
     result *res = xcalloc((size_t)ng, sizeof *res);
     for (int k = 0; k < ng; k++) {
         if (c.mode == MODE_STREAM) run_stream(&c, &groups[k], &o, &res[k]);
         else run_full(&c, &groups[k], &o, &res[k]);
+        gt_ensemble_add(&ens, k, res[k].scene);
     }
     table tb;
     combine(res, ng, ensemble, &tb);
-    if (pg) write_per_grain(pg, &c, res, ng, &tb, argc, argv, groups, ng);
+    if (pg) write_per_grain(pg, &c, res, ng, &tb, argc, argv, &ens);
     gt_output out;
     FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
     /* an ensemble keeps its realisations: each one's grain-averaged MSD and
@@ -795,7 +801,7 @@ int main(int argc, char **argv)
     cp += sprintf(cp, "%s", c.vacf ? "lag[s] vacf[cm^2/s^2] stderr[cm^2/s^2] samples D-green-kubo[cm^2/s]"
                                    : "lag[s] msd[cm^2] stderr[cm^2] samples");
     for (int k = 0; per_real && k < ng; k++) cp += sprintf(cp, " msd_r%d[cm^2] stderr_r%d[cm^2]", k, k);
-    gt_table_header(fp, argc, argv, groups, ng, res[0].scene, cols);
+    gt_ensemble_header(fp, argc, argv, &ens, cols);
     free(cols);
     summary(fp, &c, res, ng, ensemble, &tb);
     if (c.vacf)
@@ -822,6 +828,7 @@ int main(int argc, char **argv)
     }
     free(res);
     free(tb.msd), free(tb.err), free(tb.samples);
+    gt_ensemble_free(&ens);
     gt_groups_free(groups, ng);
     gt_opts_free(&o);
     return 0;

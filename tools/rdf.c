@@ -60,6 +60,7 @@ static const gt_param params[] = {
     {"sigma", GT_NUM, NULL, "cm", "grain diameter, for a stream whose scene has no sigma", 0},
     {"blocks", GT_INT, "10", "", "fewest blocks of consecutive frames for the standard error (2 to 1000)", 0},
     {"ensemble", GT_FLAG, NULL, "", "each argument (a file or a comma-joined file group) is one realisation", 0},
+    GT_MIXED_PARAM,
     {"method", GT_STR, "auto", "", "pair search: cells, all (every pair) or auto", 0},
     GT_WINDOW_PARAMS,
     {"every", GT_INT, "1", "", "keep every k-th frame of the window", 0},
@@ -409,12 +410,13 @@ static const char *group_name(const gt_group *gr)
 /* Read one realisation into b.  The first sets the geometry (have_geom 0),
  * the others must match it. */
 static void read_realisation(const gt_group *gr, const gt_opts *o, geometry *g, int *have_geom, blocks *b,
-                             scratch *s, gf_scene **scene)
+                             scratch *s, gf_scene **scene, gt_ensemble *ens, int k)
 {
     const char *name = group_name(gr);
     gf_reader *r = gt_open_inputs(gr->paths, gr->n);
     gf_reader_want(r, GF_FIELD_BIT(GF_POS));
     const gf_scene *sc = gf_reader_scene(r);
+    gt_ensemble_add(ens, k, sc);
     if (!gf_scene_get(sc, "sigma") && !gt_str(o, "sigma")) gt_substrate_only(r, name);
     double L = scene_value(sc, o, "L", name), sigma = scene_value(sc, o, "sigma", name);
     if (!*have_geom) {
@@ -498,6 +500,10 @@ int main(int argc, char **argv)
     gt_group *groups = gt_groups(o.args, o.nargs, ensemble, &ngroups);
     if (ensemble && ngroups < 2)
         gt_usage("--ensemble needs at least 2 realisations for the error (got %d)", ngroups);
+    if (gt_flag(&o, "mixed") && !ensemble) gt_usage("--mixed goes with --ensemble");
+    gt_ensemble ens;
+    gt_ensemble_init(&ens, groups, ngroups, gt_flag(&o, "mixed"));
+    gt_ensemble_open(&ens); /* a mixed ensemble is refused before any frame is read or output opened */
     gt_output out;
     FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
 
@@ -512,7 +518,7 @@ int main(int argc, char **argv)
     long block_size = 0;
     for (int r = 0; r < ngroups; r++) {
         blocks b;
-        read_realisation(&groups[r], &o, &g, &have_geom, &b, &s, &scene);
+        read_realisation(&groups[r], &o, &g, &have_geom, &b, &s, &scene, &ens, r);
         size_t nb = (size_t)g.nbins + NOVERFLOW; /* block stride: the bins, then the overflow */
         if (r == 0) {
             n = b.n;
@@ -551,7 +557,7 @@ int main(int argc, char **argv)
     double *se = xcalloc((size_t)g.nbins, sizeof *se);
     for (int k = 0; k < g.nbins; k++) se[k] = sqrt(m2[k] / ((double)nsamples * (nsamples - 1)));
 
-    gt_table_header(fp, argc, argv, groups, ngroups, scene,
+    gt_ensemble_header(fp, argc, argv, &ens,
                     "r (sigma, bin centre), g, stderr of g, pairs (ordered pairs in the bin, all frames)");
     fprintf(fp, "# grains: %u\n# frames: %llu\n", n, (unsigned long long)frames);
     fprintf(fp, "# L: %.17g\n# sigma: %.17g\n", g.L, g.sigma);
@@ -575,6 +581,7 @@ int main(int argc, char **argv)
 
     free(gk), free(mean), free(m2), free(total), free(se), free(g.edge);
     gf_scene_free(scene);
+    gt_ensemble_free(&ens);
     gt_groups_free(groups, ngroups);
     gt_opts_free(&o);
     return 0;

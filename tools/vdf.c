@@ -53,6 +53,7 @@ static const gt_param params[] = {
     {"range", GT_NUM, "6", "", "largest |c| of a bin centre (rounded down to a multiple of --bin)", 0},
     {"blocks", GT_INT, "20", "", "consecutive blocks of frames for the standard errors (without --ensemble)", 0},
     {"ensemble", GT_FLAG, NULL, "", "each argument (or comma-joined file group) is one realisation", 0},
+    GT_MIXED_PARAM,
     {"tails", GT_FLAG, NULL, "", "print the tail transform -ln(-ln(P(c)/P(0))) against ln c and its fits", 0},
     {"mid-from", GT_NUM, "0.5", "", "start of the intermediate fit range in c", 0},
     {"mid-to", GT_NUM, "1.5", "", "end of the intermediate fit range in c", 0},
@@ -123,13 +124,15 @@ static void big_free(void *p, size_t bytes)
 
 /* ---- reading ------------------------------------------------------------ */
 
-static void read_velocities(const gt_opts *o, const gt_group *g, velocities *vel, gf_scene **scene)
+static void read_velocities(const gt_opts *o, const gt_group *g, velocities *vel, gf_scene **scene, gt_ensemble *ens,
+                            int k)
 {
     gt_window win;
     gt_window_init(&win, o);
     gf_reader *r = gt_open_inputs(g->paths, g->n);
     gf_reader_want(r, GF_FIELD_BIT(GF_VEL));
     if (scene && !*scene && !(*scene = gf_scene_dup(gf_reader_scene(r)))) gt_die("out of memory");
+    gt_ensemble_add(ens, k, gf_reader_scene(r));
     vel->len = 0; /* the buffers stay for the next realisation */
     vel->frames = 0;
     vel->grains = 0;
@@ -488,7 +491,8 @@ typedef struct {
 
 /* Read each realisation and bin it: into the blocks of the one trajectory,
  * or into its own group with --ensemble. */
-static void read_and_bin(const gt_opts *o, const settings *s, const gt_group *groups, int ng, input *in)
+static void read_and_bin(const gt_opts *o, const settings *s, const gt_group *groups, int ng, input *in,
+                         gt_ensemble *ens)
 {
     memset(in, 0, sizeof *in);
     in->ng = ng;
@@ -503,7 +507,7 @@ static void read_and_bin(const gt_opts *o, const settings *s, const gt_group *gr
     for (int g = 0; g < in->G; g++) group_init(&in->gr[g], &s->b);
     velocities vel = {0};
     for (int r = 0; r < ng; r++) {
-        read_velocities(o, &groups[r], &vel, &in->scene);
+        read_velocities(o, &groups[r], &vel, &in->scene, ens, r);
         double sum2[2], vc[2];
         sum_squares(&vel, 0, vel.frames, sum2);
         double n = (double)vel.frames * vel.grains;
@@ -652,8 +656,12 @@ int main(int argc, char **argv)
     gt_group *groups = gt_groups(o.args, o.nargs, s.ensemble, &ng);
     if (s.ensemble && ng < 2) gt_usage("--ensemble needs at least 2 realisations for its errors (%d given)", ng);
 
+    if (gt_flag(&o, "mixed") && !s.ensemble) gt_usage("--mixed goes with --ensemble");
+    gt_ensemble ens;
+    gt_ensemble_init(&ens, groups, ng, gt_flag(&o, "mixed"));
+    gt_ensemble_open(&ens); /* a mixed ensemble is refused before any frame is read */
     input in;
-    read_and_bin(&o, &s, groups, ng, &in);
+    read_and_bin(&o, &s, groups, ng, &in, &ens);
     results res;
     combine(&in, &s, &res);
     if (s.tails) {
@@ -671,7 +679,7 @@ int main(int argc, char **argv)
         : "c Px Py P Px-stderr Py-stderr P-stderr gauss (c = v_i / v_ci, bin centre; Px, Py: probability density "
           "of c for v_x, v_y; P: their average; gauss: exp(-c^2/2)/sqrt(2 pi) averaged over the bin; all "
           "dimensionless)";
-    gt_table_header(fp, argc, argv, groups, ng, in.scene, cols);
+    gt_ensemble_header(fp, argc, argv, &ens, cols);
     write_summary(fp, &s, &in, &res);
     if (s.tails) write_tails(fp, &s, &res);
     else write_histograms(fp, &s, &res);
@@ -679,6 +687,7 @@ int main(int argc, char **argv)
 
     results_free(&res);
     input_free(&in);
+    gt_ensemble_free(&ens);
     gt_groups_free(groups, ng);
     gt_opts_free(&o);
     return 0;
