@@ -311,4 +311,40 @@ typedef struct {
 } gf_reader_stats;
 void gf_reader_get_stats(const gf_reader *r, gf_reader_stats *s);
 
+
+/* ---- Frame names (gf_naming.c; gframe(5), FRAME NAMES) ----------------- */
+
+/* A frame is known by the time the run asked for it: gransim writes frame k
+ * at step s0 + k m, s0 = llround(transient / dt), m = llround(every / dt),
+ * and names it transient + k every, while its stored time drifts from that
+ * by up to k dt/2.  A derived stream states its spacing in steps with the
+ * scene key every-steps (m), which then wins over every / dt.  The name of a
+ * frame at step s, d = s - s0: transient + (d / m) every when m divides d,
+ * else transient + d (every / m); but its stored time when that name is
+ * farther from it than the rule allows (|d| |m dt - every| / m + dt, a
+ * stream whose steps are not the run's), and always without dt, transient
+ * and every in the scene.  Every granular tool and the Python reader select
+ * frames (--from, --to) and name lags by it. */
+typedef struct {
+    int named;            /* 1 when the scene names frames by their steps */
+    double dt;            /* integration step, s (0 when the scene has none) */
+    double origin;        /* transient: the name of step origin_step, s */
+    uint64_t origin_step; /* llround(transient / dt) */
+    double every;         /* named interval between frames, s */
+    uint64_t every_steps; /* steps between frames (m) */
+    double drift;         /* |m dt - every| / m: how far names drift per step */
+} gf_naming;
+/* The naming of scene s: GF_OK when it names frames by steps, GF_END when
+ * it does not (names are the stored times), GF_EFORMAT when every-steps is
+ * not a whole number >= 1.  *nm is filled in every case (named 0 unless
+ * GF_OK). */
+int gf_naming_from_scene(gf_naming *nm, const gf_scene *s);
+/* The name of the frame at step with stored time (see above). */
+double gf_frame_name(const gf_naming *nm, uint64_t step, double time);
+/* For a program that keeps every k-th frame of a stream with scene s: every
+ * becomes k every and, when s names frames by steps, every-steps k m, so
+ * that the derived stream states its spacing truly and names its frames as
+ * the original did.  GF_OK, GF_EFORMAT (as above), GF_ENOMEM. */
+int gf_naming_thin(gf_scene *s, uint64_t k);
+
 #endif

@@ -24,44 +24,31 @@ void gt_window_init(gt_window *w, const gt_opts *o)
     if (w->from > w->to) gt_usage("--from %g is after --to %g", w->from, w->to);
 }
 
-/* How frames are named, from the stream's scene.  gransim (scene keys dt,
- * transient, every) writes frame k at step llround(transient/dt) + k
- * llround(every/dt): a whole number of steps apart, so exactly equally
- * spaced, but its stored time drifts from the time asked for, transient +
- * k every, by up to k dt/2 (0.14 ms at the 400th frame of --every 0.01 at
- * the paper's dt).  Its named time is transient + k every, and a bound
- * takes a frame whose named time is within half a step of it, or whose
- * stored time is the bound as printed (below).  Without
- * those keys the named time is the stored one, within 1e-9 relative (the
- * rounding of printed decimals); with dt alone, within half of dt. */
+/* How frames are named, from the stream's scene: libgframe's rule
+ * (gf_frame_name, gframe(5) FRAME NAMES), the time the run asked for a
+ * frame, transient + k every, from which its stored time drifts by up to
+ * k dt/2.  A bound takes a frame whose named time is within half a step of
+ * it, or whose stored time is the bound as printed (below); without dt in
+ * the scene, the stored time within 1e-9 relative (the rounding of printed
+ * decimals). */
 static void naming_init(gt_window *w, const gf_scene *sc)
 {
-    double dt, tr, ev;
-    w->named = 0;
-    w->half_step = 0;
-    if (gf_scene_get_double(sc, "dt", &dt) != GF_OK || !(dt > 0) || !isfinite(dt)) return;
-    w->half_step = dt / 2;
-    if (gf_scene_get_double(sc, "transient", &tr) != GF_OK || gf_scene_get_double(sc, "every", &ev) != GF_OK ||
-        !(tr >= 0) || !(ev >= dt * (1 - 1e-9)) || tr / dt > 9e15 || ev / dt > 9e15)
-        return;
-    w->named = 1;
-    w->transient = tr;
-    w->interval = ev;
-    w->first_step = (uint64_t)llround(tr / dt);
-    w->every_steps = (uint64_t)llround(ev / dt);
-    if (w->every_steps == 0) w->named = 0;
+    int rc = gf_naming_from_scene(&w->naming, sc);
+    if (rc == GF_EFORMAT)
+        gt_die("scene key every-steps = '%s' is not a whole number of steps >= 1", gf_scene_get(sc, "every-steps"));
+    w->half_step = w->naming.dt / 2;
+    w->named = w->naming.named;
+    if (!w->named) return;
+    w->transient = w->naming.origin;
+    w->interval = w->naming.every;
+    w->first_step = w->naming.origin_step;
+    w->every_steps = w->naming.every_steps;
     /* how far a stored time may lie from its named one, per frame */
-    w->drift = fabs((double)w->every_steps * dt - ev);
+    w->drift = w->naming.drift * (double)w->every_steps;
 }
 
 /* The time frame f is known by (its named time). */
-static double named_time(const gt_window *w, const gf_frame *f)
-{
-    if (!w->named || f->step < w->first_step) return f->time;
-    uint64_t d = f->step - w->first_step;
-    if (d % w->every_steps) return f->time; /* not one of the run's frames: its own time */
-    return w->transient + (double)(d / w->every_steps) * w->interval;
-}
+static double named_time(const gt_window *w, const gf_frame *f) { return gf_frame_name(&w->naming, f->step, f->time); }
 
 static double slack(const gt_window *w, double t) { return fmax(w->half_step, 1e-9 * fmax(1, fabs(t))); }
 /* the rounding of a printed decimal: a stored time as gframe dump prints it */

@@ -180,6 +180,7 @@ typedef struct {
     int started, named;
     double half_step, transient, interval, drift;
     uint64_t first_step, every_steps;
+    gf_naming naming;
 } gt_window;
 void gt_window_init(gt_window *w, const gt_opts *o);
 /* Next frame in the window: GF_OK, GF_END, or a reader error.  The first call

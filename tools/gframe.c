@@ -232,6 +232,26 @@ static int run_verify(gt_opts *o, int argc, char **argv)
 
 /* ---- cat --------------------------------------------------------------- */
 
+/* The scene of a window of a stream, stated truly (gframe(5), FRAME NAMES):
+ * every k-th frame kept makes every k times longer and the spacing k times
+ * more steps (every-steps), so that the tools still name each frame as the
+ * run did and lags by the real interval; a window cut at --to records only
+ * up to it (time), so that gframe info does not call it short. */
+static gf_scene *derived_scene(const gf_scene *in, const gt_window *win)
+{
+    gf_scene *s = gf_scene_dup(in);
+    if (!s) gt_die("out of memory");
+    int rc = gf_naming_thin(s, (uint64_t)win->every);
+    if (rc == GF_EFORMAT) gt_die("scene key every-steps = '%s' is not a whole number of steps >= 1", gf_scene_get(in, "every-steps"));
+    if (rc) gt_die("out of memory");
+    double tr, time;
+    if (win->have_to && gf_scene_get_double(s, "transient", &tr) == GF_OK &&
+        gf_scene_get_double(s, "time", &time) == GF_OK && win->to - tr < time && win->to - tr > 0 &&
+        gf_scene_set_double(s, "time", win->to - tr))
+        gt_die("out of memory");
+    return s;
+}
+
 static int run_cat(gt_opts *o, int argc, char **argv)
 {
     unsigned fields;
@@ -256,7 +276,9 @@ static int run_cat(gt_opts *o, int argc, char **argv)
         if (!gt_str(o, "encoding")) wo.encoding[k] = st.encoding[k];
         if (!gt_str(o, qkeys[k]) && st.encoding[k] == GF_ENC_QUANT) wo.quantum[k] = st.quantum[k];
     }
-    gf_writer *w = open_writer(&out, gf_reader_scene(r), argc, argv, &wo);
+    gf_scene *sc = derived_scene(gf_reader_scene(r), &win);
+    gf_writer *w = open_writer(&out, sc, argc, argv, &wo);
+    gf_scene_free(sc);
     const double *xy;
     uint32_t ns = gf_reader_substrate(r, &xy);
     int wrc = ns ? gf_writer_put_substrate(w, ns, xy) : GF_OK;
@@ -424,6 +446,15 @@ static void pack_grow(pack_frame *pf, size_t n)
     pf->cap = c;
 }
 
+/* A frame's step: the integration step its time is, when the scene gives
+ * dt (so that a dumped stream packed again names its frames as before,
+ * gframe(5) FRAME NAMES), else its number. */
+static uint64_t pack_step(double t, double dt, uint64_t nframe)
+{
+    if (!(dt > 0) || !(t >= 0) || t / dt > 9e15) return nframe;
+    return (uint64_t)llround(t / dt);
+}
+
 static int run_pack(gt_opts *o, int argc, char **argv)
 {
     if (o->nargs > 1) gt_usage("pack reads one text file (or standard input)");
@@ -506,6 +537,8 @@ static int run_pack(gt_opts *o, int argc, char **argv)
     }
     if (!ncols) gt_die("%s: no '# columns: t id x y z ...' header line", inname);
     if (gf_scene_add_history(scene, "gframe", GT_VERSION, argc, argv)) gt_die("out of memory");
+    double sdt;
+    if (gf_scene_get_double(scene, "dt", &sdt) != GF_OK) sdt = 0;
 
     double *sub = NULL;
     size_t nsub = 0, subcap = 0;
@@ -560,7 +593,7 @@ static int run_pack(gt_opts *o, int argc, char **argv)
         if (end && pf.n) {
             if (nper && pf.n != nper) gt_die("%s:%ld: frame at t = %.9g has %zu grains, the first had %zu", inname, tline, t, pf.n, nper);
             nper = pf.n;
-            gf_frame fr = {.time = t, .step = nframe, .n = (uint32_t)pf.n, .fields = fields};
+            gf_frame fr = {.time = t, .step = pack_step(t, sdt, nframe), .n = (uint32_t)pf.n, .fields = fields};
             for (int k = 0; k < GF_NFIELDS; k++) fr.data[k] = pf.v[k];
             rc = gf_writer_put_frame(w, &fr);
             if (rc == GF_EINVAL) gt_die("%s:%ld: frame at t = %.9g: time goes back", inname, tline, t);

@@ -38,38 +38,57 @@ def _scene_float(scene, key):
 
 
 class Naming:
-    """How a bound names frames (gt_window.c).  gransim (scene keys dt,
-    transient, every) writes frame k at step round(transient/dt) + k
-    round(every/dt), so its stored time drifts from the time the run asked
-    for, transient + k every, its named time.  A bound takes a frame whose
-    named time is within half a step of it (or 1e-9 relative), or whose
-    stored time matches it as printed (1e-9 relative).  Without those keys
-    the named time is the stored one."""
+    """How a bound names frames: libgframe's rule (gf_frame_name, gframe(5)
+    FRAME NAMES).  gransim (scene keys dt, transient, every) writes frame k
+    at step s0 + k m, s0 = round(transient/dt), m = round(every/dt), or the
+    scene key every-steps (a thinned stream states it), and names it
+    transient + k every; its stored time drifts from that.  A frame at step
+    s, d = s - s0, is named transient + (d/m) every when m divides d, else
+    transient + d every/m, unless that lies farther from its stored time
+    than |d| |m dt - every|/m + dt (then, and without the keys, its name is
+    its stored time).  A bound takes a frame whose named time is within
+    half a step of it (or 1e-9 relative), or whose stored time matches it
+    as printed (1e-9 relative)."""
 
     def __init__(self, scene):
         self.named, self.half_step = False, 0.0
         dt = _scene_float(scene, "dt")
         if not (dt > 0) or dt == float("inf"):
             return
+        self.dt = dt
         self.half_step = dt / 2
         tr, ev = _scene_float(scene, "transient"), _scene_float(scene, "every")
         if not (tr >= 0) or not (ev >= dt * (1 - 1e-9)) or tr / dt > 9e15 or ev / dt > 9e15:
             return
-        self.first_step = _llround(tr / dt)
-        self.every_steps = _llround(ev / dt)
-        if self.every_steps == 0:
+        m = _llround(ev / dt)
+        es = scene.get("every-steps") if hasattr(scene, "get") else None
+        if es is not None:
+            try:
+                v = float(es)
+            except ValueError:
+                raise FormatError("scene key every-steps = '%s' is not a whole number of steps >= 1" % es)
+            if not (v >= 1) or v > 9e15 or v != int(v):
+                raise FormatError("scene key every-steps = '%s' is not a whole number of steps >= 1" % es)
+            m = int(v)
+        if m == 0:
             return
+        self.first_step = _llround(tr / dt)
+        self.every_steps = m
         self.named, self.transient, self.interval = True, tr, ev
-        self.drift = abs(self.every_steps * dt - ev)
+        self.step_drift = abs(m * dt - ev) / m
+        self.drift = self.step_drift * m  # per frame
 
     def time(self, frame):
-        """The time frame is known by."""
-        if not self.named or frame.step < self.first_step:
+        """The time frame is known by (its name)."""
+        if not self.named:
             return frame.time
         d = frame.step - self.first_step
-        if d % self.every_steps:
-            return frame.time
-        return self.transient + (d // self.every_steps) * self.interval
+        if d % self.every_steps == 0:
+            name = self.transient + float(d) / self.every_steps * self.interval
+        else:
+            name = self.transient + float(d) * (self.interval / self.every_steps)
+        tol = abs(float(d)) * self.step_drift + self.dt + 1e-9 * max(1.0, abs(frame.time))
+        return name if abs(name - frame.time) <= tol else frame.time
 
     def slack(self, t):
         return max(self.half_step, slack(t))
