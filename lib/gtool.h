@@ -260,5 +260,59 @@ void gt_ensemble_free(gt_ensemble *e);
 void gt_ensemble_header(FILE *f, int argc, char **argv, const gt_ensemble *e, const char *columns);
 
 
+/* ---- Do the data and the scene agree? (gt_check.c) ---- */
+/* Every value of s whose meaning the suite knows (L, sigma, dt, en, n ...)
+ * is a number in its range; exits 1 naming the key and value otherwise. */
+void gt_scene_check_values(const gf_scene *s, const char *name);
+/* The first frame f against s's L and sigma: a possible packing fraction,
+ * positions near the box.  fatal: exit 1 (gframe pack), else a
+ * warning (the analysis tools).  0 when they agree, -1 after a warning.
+ * Positions: their spread in x and y at most 4 L (gt_check.c says why). */
+int gt_box_check(const char *name, const gf_scene *s, const gf_frame *f, int fatal);
+/* Wrapped positions, frame by frame: positions that stay in the box while
+ * a grain jumps by more than L/2 between frames are, by mode, refused
+ * (exit 1 naming the grain and the frames), unwrapped in place by the
+ * minimum image, or warned of once.  L <= 0: nothing checked. */
+enum { GT_WRAP_REFUSE = 0, GT_WRAP_UNWRAP = 1, GT_WRAP_WARN = 2 };
+typedef struct {
+    double L;
+    int unwrap, inside, warned; /* unwrap: the mode */
+    size_t n;
+    long frames;
+    double prev_t;
+    double *prev, *raw; /* the last frame's positions as written and as given, n x 2 */
+} gt_unwrap;
+void gt_unwrap_init(gt_unwrap *u, double L, int mode);
+void gt_unwrap_frame(gt_unwrap *u, const char *name, gf_frame *f, long frame);
+void gt_unwrap_free(gt_unwrap *u);
+
+
+/* ---- LAMMPS and LIGGGHTS text dumps (gt_lammps.c) ----
+ * dump custom frames one at a time, atoms sorted by id, positions unwrapped
+ * where the dump allows (xu, or x with image flags) and shifted so that the
+ * box starts at 0 in x and y; errors (a box not periodic and square in x
+ * and y, a truncated frame, bad numbers) exit 1 naming the line. */
+typedef struct {
+    uint64_t step;      /* ITEM: TIMESTEP */
+    double time;        /* ITEM: TIME, NAN when absent */
+    uint32_t n;
+    double lo[3], hi[3];
+    char bounds[3][8];  /* "pp", "ff", ... */
+    unsigned fields;    /* GF_FIELD_BIT of what the columns hold */
+    int wrapped;        /* positions x y z without image flags */
+    int has_radius;     /* radius or diameter column */
+    double *pos, *vel, *omega; /* 3 n each, by grain (rank of the id) */
+    double *radius;     /* n */
+    long line;          /* of its ITEM: TIMESTEP */
+    char *columns;      /* the names of its ATOMS line */
+} gt_lammps_frame;
+typedef struct gt_lammps gt_lammps;
+/* 1 when a text's first line starts a LAMMPS dump. */
+int gt_lammps_is_dump(const char *first_line);
+/* Over in (not closed), name for messages, first_line already read (or NULL). */
+gt_lammps *gt_lammps_open(FILE *in, const char *name, const char *first_line);
+/* The next frame (valid until the next call): 0, or 1 at the end of the dump. */
+int gt_lammps_next(gt_lammps *d, gt_lammps_frame **f);
+void gt_lammps_close(gt_lammps *d);
 
 #endif

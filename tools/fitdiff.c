@@ -398,6 +398,12 @@ int main(int argc, char **argv)
         read_table(&tb[k], o.nargs ? o.args[k] : "-");
         if (tb[k].cols < 2) gt_die("%s:%ld: one column: expected lag and MSD at least", tb[k].name, tb[k].line[0]);
     }
+    /* the per-grain table first: a wrong one is refused for what it is */
+    table pg = {0};
+    if (pgpath) {
+        read_table(&pg, pgpath);
+        check_per_grain(&pg, &tb[0]);
+    }
     table *parts = NULL;
     int nparts = R == 1 && !pgpath ? split_ensemble(&tb[0], &parts) : 0;
     if (nparts) {
@@ -511,9 +517,6 @@ int main(int argc, char **argv)
         snprintf(errbuf, sizeof errbuf, "spread of the fits of the %d realisations (sd / sqrt(%d))", R, R);
         err_from = errbuf;
     } else if (pgpath) {
-        table pg;
-        read_table(&pg, pgpath);
-        check_per_grain(&pg, &tb[0]);
         if (pg.cols < 3) gt_die("%s: %zu columns: expected lag and at least two grains (msd --per-grain)", pg.name, pg.cols);
         size_t s = 0;
         while (s < pg.rows && fabs(cell(&pg, s, 0) - x[0]) > LAG_REL * x[0]) s++;

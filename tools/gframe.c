@@ -57,6 +57,8 @@ static const gt_param pack_params[] = {
     {"output", GT_STR, "-", "", "output stream file", 'o'},
     {"scene", GT_STR, NULL, "", "file of `key = value` scene lines added to those of the text", 0},
     {"substrate", GT_STR, NULL, "", "text file of scatterer centres, `x y` per line", 0},
+    {"dt", GT_NUM, NULL, "s", "timestep of a LAMMPS dump's run: a frame's time is its step times dt", 0},
+    {"unwrap", GT_FLAG, NULL, "", "unwrap wrapped positions by the minimum image between frames", 0},
     ENCODE_PARAMS, {NULL}};
 static const gt_param xyz_params[] = {
     {"output", GT_STR, "-", "", "output text file", 'o'},
@@ -455,6 +457,144 @@ static uint64_t pack_step(double t, double dt, uint64_t nframe)
     return (uint64_t)llround(t / dt);
 }
 
+static void pack_scene_num(gf_scene *s, const char *key, double v)
+{
+    if (!gf_scene_get(s, key) && gf_scene_set_double(s, key, v)) gt_die("out of memory");
+}
+
+typedef struct {
+    gf_frame f;
+    double *buf;
+} held_frame;
+
+/* A LAMMPS frame as a gframe frame (its arrays, not copied). */
+static gf_frame lammps_frame(const gt_lammps_frame *lf, double dt)
+{
+    gf_frame f = {.time = dt > 0 ? (double)lf->step * dt : lf->time, .step = lf->step, .n = lf->n,
+                  .fields = lf->fields};
+    f.data[GF_POS] = lf->pos;
+    f.data[GF_VEL] = lf->vel;
+    f.data[GF_OMEGA] = lf->omega;
+    return f;
+}
+
+static void hold(held_frame *h, const gf_frame *f)
+{
+    h->f = *f;
+    h->buf = malloc(9 * (size_t)f->n * sizeof *h->buf + 1);
+    if (!h->buf) gt_die("out of memory");
+    for (int k = 0; k < GF_NFIELDS; k++) {
+        memcpy(h->buf + 3 * (size_t)f->n * (size_t)k, f->data[k], 3 * (size_t)f->n * sizeof *h->buf);
+        h->f.data[k] = h->buf + 3 * (size_t)f->n * (size_t)k;
+    }
+}
+
+/* gframe pack of a LAMMPS or LIGGGHTS dump (gt_lammps.c): the scene from
+ * the box, the atoms and the steps (L, n, sigma, dt, transient, every,
+ * every-steps, source), each key unless --scene gives it; the first two
+ * frames are read before the stream is opened, for the frame interval. */
+static int pack_lammps(gt_opts *o, int argc, char **argv, FILE *in, const char *inname, gf_scene *scene,
+                       const char *first, const gf_write_opts *wo)
+{
+    double dt = gt_str(o, "dt") ? gt_num(o, "dt", 1e-300, INFINITY) : 0;
+    if (gt_str(o, "substrate")) gt_usage("--substrate goes with gframe's own text, not a LAMMPS dump");
+    gt_lammps *d = gt_lammps_open(in, inname, first);
+    gt_lammps_frame *lf;
+    if (gt_lammps_next(d, &lf)) gt_die("%s: no frame", inname);
+    if (!(dt > 0) && isnan(lf->time))
+        gt_usage("%s: a LAMMPS dump gives steps, not times: give --dt, the timestep of its run (s)", inname);
+    double L = lf->hi[0] - lf->lo[0], Ly = lf->hi[1] - lf->lo[1], lo[3], hi[3];
+    memcpy(lo, lf->lo, sizeof lo);
+    memcpy(hi, lf->hi, sizeof hi);
+    if (fabs(L - Ly) > 1e-9 * L)
+        gt_die("%s:%ld: the box is %.9g x %.9g cm in x and y: gframe needs a square box (one side L)", inname, lf->line,
+               L, Ly);
+    double sL;
+    if (gf_scene_get_double(scene, "L", &sL) == GF_OK && fabs(sL - L) > 1e-9 * L)
+        gt_die("%s: --scene gives L = %.9g, the dump's box has side %.9g cm", inname, sL, L);
+    pack_scene_num(scene, "L", L);
+    pack_scene_num(scene, "n", lf->n);
+    if (lf->has_radius) {
+        double r0 = lf->radius[0];
+        int equal = 1;
+        for (uint32_t i = 1; i < lf->n; i++) equal &= fabs(lf->radius[i] - r0) <= 1e-12 * r0;
+        if (equal) pack_scene_num(scene, "sigma", 2 * r0);
+        else if (!gf_scene_get(scene, "sigma"))
+            gt_warn("%s: the grains' diameters differ: no sigma in the scene (rdf needs one: give it with --scene)",
+                    inname);
+    }
+    if (dt > 0) {
+        pack_scene_num(scene, "dt", dt);
+        pack_scene_num(scene, "transient", (double)lf->step * dt);
+    }
+    char *cols = strdup(lf->columns), *src = NULL;
+    if (!cols) gt_die("out of memory");
+    size_t sl = strlen(inname) + strlen(cols) + 64;
+    if (!(src = malloc(sl))) gt_die("out of memory");
+    snprintf(src, sl, "LAMMPS dump %s (columns %s)", inname, cols);
+    if (!gf_scene_get(scene, "source") && gf_scene_set(scene, "source", src)) gt_die("out of memory");
+    free(src);
+    held_frame first_frame;
+    gf_frame f0 = lammps_frame(lf, dt);
+    hold(&first_frame, &f0);
+    long line0 = lf->line;
+    int more = !gt_lammps_next(d, &lf);
+    if (more && lf->step > first_frame.f.step && dt > 0) {
+        uint64_t m = lf->step - first_frame.f.step;
+        pack_scene_num(scene, "every", (double)m * dt);
+        char buf[32];
+        snprintf(buf, sizeof buf, "%llu", (unsigned long long)m);
+        if (!gf_scene_get(scene, "every-steps") && gf_scene_set(scene, "every-steps", buf)) gt_die("out of memory");
+    }
+    if (gf_scene_add_history(scene, "gframe", GT_VERSION, argc, argv)) gt_die("out of memory");
+    gt_scene_check_values(scene, inname);
+    gt_box_check(inname, scene, &first_frame.f, 1);
+    gt_unwrap uw;
+    gt_unwrap_init(&uw, L, gt_flag(o, "unwrap") ? GT_WRAP_UNWRAP : GT_WRAP_REFUSE);
+
+    gt_output out;
+    gt_output_open(&out, gt_str(o, "output"), 1);
+    gf_writer *w;
+    int rc = gf_writer_open(&w, out.fd, gt_output_name(&out), scene, wo);
+    if (rc) writer_failed(NULL, &out, rc);
+    long nframe = 0;
+    gf_frame *f = &first_frame.f;
+    uint64_t last_step = 0;
+    for (;;) {
+        if (nframe > 0) {
+            if (!more) break;
+            gf_frame g = lammps_frame(lf, dt);
+            for (int c = 0; c < 3; c++)
+                if (lf->lo[c] != lo[c] || lf->hi[c] != hi[c])
+                    gt_die("%s:%ld: the box changes at timestep %llu (%c from %g %g to %g %g): gframe keeps one box",
+                           inname, lf->line, (unsigned long long)lf->step, "xyz"[c], lo[c], hi[c], lf->lo[c], lf->hi[c]);
+            if (lf->step <= last_step)
+                gt_die("%s:%ld: timestep %llu after %llu: the steps of a dump must increase", inname, lf->line,
+                       (unsigned long long)lf->step, (unsigned long long)last_step);
+            if (isnan(g.time)) gt_die("%s:%ld: no ITEM: TIME in this frame: give --dt", inname, lf->line);
+            *f = g;
+        }
+        gt_unwrap_frame(&uw, inname, f, nframe);
+        rc = gf_writer_put_frame(w, f);
+        if (rc == GF_EINVAL) gt_die("%s:%ld: frame at t = %.9g: time goes back", inname, nframe ? lf->line : line0, f->time);
+        if (rc == GF_ERANGE)
+            gt_die("%s:%ld: frame at t = %.9g: a value too large for the quant encoding (try --encoding f64)", inname,
+                   nframe ? lf->line : line0, f->time);
+        if (rc) writer_failed(w, &out, rc);
+        last_step = f->step;
+        nframe++;
+        if (nframe > 1) more = !gt_lammps_next(d, &lf);
+    }
+    if (in != stdin) fclose(in);
+    finish_writer(w, &out);
+    gt_unwrap_free(&uw);
+    free(first_frame.buf);
+    free(cols);
+    gt_lammps_close(d);
+    gf_scene_free(scene);
+    return 0;
+}
+
 static int run_pack(gt_opts *o, int argc, char **argv)
 {
     if (o->nargs > 1) gt_usage("pack reads one text file (or standard input)");
@@ -495,7 +635,13 @@ static int run_pack(gt_opts *o, int argc, char **argv)
     long lineno = 0;
     unsigned fields = 0;
     int ncols = 0;
-    while ((ll = getline(&line, &linecap, in)) >= 0) {
+    ll = getline(&line, &linecap, in);
+    if (ll >= 0 && gt_lammps_is_dump(line)) {
+        int rc = pack_lammps(o, argc, argv, in, inname, scene, line, &wo);
+        free(line);
+        return rc;
+    }
+    for (; ll >= 0; ll = getline(&line, &linecap, in)) {
         lineno++;
         if (line[0] != '#') break;
         char key[128];
@@ -537,8 +683,11 @@ static int run_pack(gt_opts *o, int argc, char **argv)
     }
     if (!ncols) gt_die("%s: no '# columns: t id x y z ...' header line", inname);
     if (gf_scene_add_history(scene, "gframe", GT_VERSION, argc, argv)) gt_die("out of memory");
-    double sdt;
+    gt_scene_check_values(scene, inname);
+    double sdt, sL;
     if (gf_scene_get_double(scene, "dt", &sdt) != GF_OK) sdt = 0;
+    gt_unwrap uw;
+    gt_unwrap_init(&uw, gf_scene_get_double(scene, "L", &sL) == GF_OK ? sL : 0, gt_flag(o, "unwrap") ? GT_WRAP_UNWRAP : GT_WRAP_REFUSE);
 
     double *sub = NULL;
     size_t nsub = 0, subcap = 0;
@@ -595,6 +744,8 @@ static int run_pack(gt_opts *o, int argc, char **argv)
             nper = pf.n;
             gf_frame fr = {.time = t, .step = pack_step(t, sdt, nframe), .n = (uint32_t)pf.n, .fields = fields};
             for (int k = 0; k < GF_NFIELDS; k++) fr.data[k] = pf.v[k];
+            if (nframe == 0) gt_box_check(inname, scene, &fr, 1);
+            gt_unwrap_frame(&uw, inname, &fr, (long)nframe);
             rc = gf_writer_put_frame(w, &fr);
             if (rc == GF_EINVAL) gt_die("%s:%ld: frame at t = %.9g: time goes back", inname, tline, t);
             if (rc == GF_ERANGE) gt_die("%s:%ld: frame at t = %.9g: a value too large for the quant encoding (try --encoding f64)", inname, tline, t);
@@ -625,6 +776,7 @@ static int run_pack(gt_opts *o, int argc, char **argv)
     if (ferror(in)) gt_die("%s: %s", inname, strerror(errno));
     if (in != stdin) fclose(in);
     finish_writer(w, &out);
+    gt_unwrap_free(&uw);
     for (int k = 0; k < GF_NFIELDS; k++) free(pf.v[k]);
     free(line);
     free(sub);

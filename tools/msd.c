@@ -387,6 +387,9 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
     if (!res->scene) gt_die("out of memory");
     spacing sp;
     spacing_init(&sp, res->scene, name);
+    gt_unwrap wrap; /* positions packed wrapped (before gframe pack refused them): warned of */
+    double L;
+    gt_unwrap_init(&wrap, !c->vacf && gf_scene_get_double(res->scene, "L", &L) == GF_OK ? L : 0, GT_WRAP_WARN);
     double *xy = NULL; /* frame-major: T x n x 2 (positions, or velocities for --vacf) */
     size_t cap = 0;
     uint32_t n = 0;
@@ -395,6 +398,8 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
         need_field(&f, field, name);
         if (sp.T == 0) n = f.n;
+        if (sp.T == 0 && !c->vacf) gt_box_check(name, res->scene, &f, 0);
+        gt_unwrap_frame(&wrap, name, &f, sp.T);
         spacing_add(&sp, f.time);
         size_t T = (size_t)sp.T, per = (size_t)n * 2;
         if (T > cap) {
@@ -418,6 +423,7 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
         for (uint32_t i = 0; i < n; i++) dst[2 * i] = src[3 * i], dst[2 * i + 1] = src[3 * i + 1];
     }
     if (rc != GF_END) gt_die_reader(r, rc);
+    gt_unwrap_free(&wrap);
     if (sp.T == 0) gt_substrate_only(r, name);
     gf_reader_close(r);
     if (sp.T == 0) gt_die("%s: the window holds no frames", name);

@@ -442,6 +442,7 @@ static void read_realisation(const gt_group *gr, const gt_opts *o, geometry *g, 
             gt_die("%s: the frame at t = %.17g has no positions", name, f.time);
         if (b->frames == 0) {
             if (f.n < 2) gt_die("%s: %u grain%s: g(r) needs at least 2", name, f.n, f.n == 1 ? "" : "s");
+            gt_box_check(name, sc, &f, 0); /* a scene L or sigma the positions contradict: warned of */
             b->n = f.n;
             if (!g->n) geometry_resolve(g, f.n);
             else if (f.n != g->n) gt_die("%s: %u grains, the first realisation has %u", name, f.n, g->n);
