@@ -116,6 +116,7 @@ check: all $(TESTS) $(SHIMS)
 	$(TOOL_TEST_ENV) GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) PYTHON=$(PYTHON) prove -f tests/*.sh
 
 # Slower checks: cross-checks against MDAnalysis (Debian python3-mdanalysis)
+# and a real LAMMPS run (Debian lammps; skipped without lmp),
 # and the quick preset of the figure pipeline.
 check-long: check
 	GRANULAR_BIN=$(abspath $(BIN)) GRANULAR_BUILD=$(abspath $(O)) prove -f tests/long/*.sh

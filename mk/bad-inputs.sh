@@ -86,3 +86,29 @@ try "--bin 0" "$BIN/vdf" --bin 0 good.gfr
 try "--rmax beyond L/2" "$BIN/rdf" --rmax 50 good.gfr
 try "a substrate stream (no frames)" "$BIN/rdf" sub.gfr
 try "a damaged stream" "$BIN/rdf" truncated.gfr
+# issue 27: re-analysis
+"$BIN/gransim" --substrate sub.gfr --L 4 --n 10 --transient 0 --time 0.05 --every 0.01 --en 0.9 --quiet -o en09.gfr
+"$BIN/msd" --per-grain pg.txt good.gfr > good.msd 2> /dev/null
+"$BIN/msd" en09.gfr > en09.msd 2> /dev/null
+printf 'ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n0 8\n0 8\n0 1\nITEM: ATOMS id x y z\n1 1 1 0.5\n2 3 3 0.5\nITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n0 8\n0 8\n0 1\nITEM: ATOMS id x y z\n1 7.9 1 0.5\n2 3 3 0.5\n' > wrapped.lammpstrj
+head -n 21 wrapped.lammpstrj > cut.lammpstrj
+sed 's/^ITEM: BOX BOUNDS pp pp ff$/ITEM: BOX BOUNDS pp ff pp/' wrapped.lammpstrj > fy.lammpstrj
+sed 's/^0 8$/0 9/' wrapped.lammpstrj | sed '0,/^0 9$/s//0 8/' > rect.lammpstrj
+printf '# L = %s\n# columns: t id x y z\n0 0 1 1 0\n' abc > L-abc.txt
+printf '# L = %s\n# columns: t id x y z\n0 0 1 1 0\n' -40 > L-neg.txt
+printf '# L = 4\n# sigma = 0.44\n# columns: t id x y z\n0 0 1 1 0\n0 1 39 39 0\n' > L-small.txt
+try "realisations of another e_n (--ensemble)" "$BIN/msd" --ensemble good.gfr en09.gfr
+try "realisations of another e_n (--ensemble)" "$BIN/vdf" --ensemble good.gfr en09.gfr
+try "realisations of another e_n (--ensemble)" "$BIN/rdf" --ensemble good.gfr en09.gfr
+try "tables of another e_n" "$BIN/fitdiff" good.msd en09.msd
+try "--mixed without --ensemble" "$BIN/msd" --mixed good.gfr
+try "--per-grain given the plain msd table" "$BIN/fitdiff" --per-grain good.msd good.msd
+try "--per-grain of another run" sh -c "$BIN/msd --per-grain pg9.txt en09.gfr > /dev/null 2>&1; $BIN/fitdiff --per-grain pg9.txt good.msd"
+try "pack: wrapped LAMMPS positions (x y z, no ix iy iz)" "$BIN/gframe" pack --dt 1e-5 -o w.gfr wrapped.lammpstrj
+try "pack: a LAMMPS dump without --dt" "$BIN/gframe" pack -o w.gfr wrapped.lammpstrj
+try "pack: a LAMMPS dump that ends mid-frame" "$BIN/gframe" pack --dt 1e-5 -o w.gfr cut.lammpstrj
+try "pack: a LAMMPS box not periodic in y" "$BIN/gframe" pack --dt 1e-5 -o w.gfr fy.lammpstrj
+try "pack: a LAMMPS box that is not square" "$BIN/gframe" pack --dt 1e-5 -o w.gfr rect.lammpstrj
+try "pack: L = abc" "$BIN/gframe" pack -o w.gfr L-abc.txt
+try "pack: L = -40" "$BIN/gframe" pack -o w.gfr L-neg.txt
+try "pack: L = 4 for grains 38 cm apart" "$BIN/gframe" pack -o w.gfr L-small.txt
