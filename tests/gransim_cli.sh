@@ -143,7 +143,8 @@ sed 's/^0 1 2.5 2 0.4/0 1 2.5 2 0.9/' init.txt | "$G" pack -o high.gfr 2>/dev/nu
 refused 1 'high\.gfr.*grain 1.*outside the plates' "--init with a grain above the ceiling" "${BASE[@]}" --n 3 --init high.gfr
 sed 's/^0 1 2.5 2 0.4/0 1 2.5 2 -0.1/' init.txt | "$G" pack -o low.gfr 2>/dev/null
 refused 1 'low\.gfr.*grain 1.*outside the plates' "--init with a grain below the floor" "${BASE[@]}" --n 3 --init low.gfr
-printf '# L = 4\n# columns: t id x y z vx vy vz\n0 0 1 1 0.4 0 0 0\n0 1 1000000000002 2 0.4 10 0 0\n0 2 3 3.2 0.4 0 1 0\n' >far.txt
+# (no L in the text: gframe pack refuses positions spread over more than 4 L)
+printf '# columns: t id x y z vx vy vz\n0 0 1 1 0.4 0 0 0\n0 1 1000000000002 2 0.4 10 0 0\n0 2 3 3.2 0.4 0 1 0\n' >far.txt
 "$G" pack --encoding f64 -o far.gfr far.txt 2>/dev/null
 refused 1 "far\.gfr.*grain 1.*x = 1e\+12 cm.*lost to rounding" "--init with a grain at x = 1e12 cm (a step at 10 cm/s below ulp(x)/2)" "${BASE[@]}" --n 3 --init far.gfr
 refused 1 'init\.gfr.*3 grains' "--init of 3 grains for a run of 16" "${BASE[@]}" --init init.gfr --n 16

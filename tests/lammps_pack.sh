@@ -7,7 +7,7 @@
 # positions naming the grain and frames (--unwrap unwraps them), and checks
 # the scene values it is given; msd, vdf and rdf on the packed stream agree
 # with an independent computation on the dump itself.  The dumps are
-# written by tests/lammps_dump.sh in LAMMPS's layout (tests/long/lammps.sh
+# written by tests/lammps_dump.awk in LAMMPS's layout (tests/long/lammps.sh
 # runs a real lmp).  TAP.
 . "$(dirname "$0")/tap.bash"
 TOP=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,7 +15,9 @@ tap_bin
 for t in gframe msd vdf rdf; do tap_need "$BIN/$t"; done
 tap_tmp lammps
 G=$BIN/gframe
-mkdump() { sh "$TOP/tests/lammps_dump.sh" "$@"; }
+mkdump() { # COLUMNS [FRAMES [BOUNDS [SIDE_Y]]]
+    awk -v cols="$1" -v F="${2:-}" -v bounds="${3:-}" -v Ly="${4:-}" -f "$TOP/tests/lammps_dump.awk"
+}
 # positions sorted by id (the dump's own numbers, shifted by the box's -4):
 # "t id x y" as gframe dump prints them, from the dump (dt 1e-4)
 expect() {

@@ -66,9 +66,9 @@ class Naming:
             try:
                 v = float(es)
             except ValueError:
-                raise FormatError("scene key every-steps = '%s' is not a whole number of steps >= 1" % es)
+                raise ValueError("scene key every-steps = '%s' is not a whole number of steps >= 1" % es)
             if not (v >= 1) or v > 9e15 or v != int(v):
-                raise FormatError("scene key every-steps = '%s' is not a whole number of steps >= 1" % es)
+                raise ValueError("scene key every-steps = '%s' is not a whole number of steps >= 1" % es)
             m = int(v)
         if m == 0:
             return

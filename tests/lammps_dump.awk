@@ -1,24 +1,23 @@
-#!/bin/sh
-# lammps_dump.sh -- write a small LAMMPS dump custom text for the tests, in
+# lammps_dump.awk -- write a small LAMMPS dump custom text for the tests, in
 # the exact layout LAMMPS writes (checked against Debian's lmp, 29 Sep 2021:
 # item lines, box bounds as %.16e pairs, one line per atom in the order of
 # the ATOMS line), with numbers printed %.10g instead of LAMMPS's default %g
 # so that every value is exact (all are multiples of 1/256 or 1/64).
 #
-#   sh tests/lammps_dump.sh COLUMNS [FRAMES [BOUNDS [SIDE_Y]]] > dump.lammpstrj
+#   awk -v cols="id type xu yu zu" [-v F=60] [-v bounds="pp pp ff"] [-v Ly=8] \
+#       -f tests/lammps_dump.awk > dump.lammpstrj
 #
-# COLUMNS: the ATOMS line's names, any of id type x y z xu yu zu ix iy iz vx vy
+# cols: the ATOMS line's names, any of id type x y z xu yu zu ix iy iz vx vy
 # vz omegax omegay omegaz radius diameter.  16 atoms, ids 7, 10, ..., 52
-# written in another order every frame; FRAMES frames (default 60) every 100
-# steps from step 1000; box [-4, 4) in x and y (SIDE_Y: another y side), z
-# [0, 1], boundaries BOUNDS (default "pp pp ff").  Each atom walks by up to
-# 0.5 cm a frame (less than L/2), so it crosses the box now and then: x y z
-# are wrapped, xu yu zu unwrapped, ix iy iz the image flags.
-cols=$1
-frames=${2:-60}
-bounds=${3:-pp pp ff}
-side_y=${4:-8}
-awk -v cols="$cols" -v F="$frames" -v bounds="$bounds" -v Ly="$side_y" 'BEGIN {
+# written in another order every frame; F frames (default 60) every 100
+# steps from step 1000; box [-4, 4) in x and y (Ly: another y side), z
+# [0, 1], boundaries `bounds' (default "pp pp ff").  Each atom walks by up
+# to 0.5 cm a frame (less than L/2), so it crosses the box now and then:
+# x y z are wrapped, xu yu zu unwrapped, ix iy iz the image flags.
+BEGIN {
+    if (F == "") F = 60
+    if (bounds == "") bounds = "pp pp ff"
+    if (Ly == "") Ly = 8
     srand(27)
     N = 16; L = 8; lo = -4
     nc = split(cols, c, " ")
@@ -46,4 +45,4 @@ awk -v cols="$cols" -v F="$frames" -v bounds="$bounds" -v Ly="$side_y" 'BEGIN {
             X[i] += int(rand() * 257 - 128) / 256; Y[i] += int(rand() * 257 - 128) / 256
         }
     }
-}'
+}
