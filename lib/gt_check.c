@@ -28,7 +28,7 @@
 #define MAX_PHI 0.9069 /* pi / sqrt(12): discs in hexagonal packing */
 /* unwrapped positions of one frame spread over the box and twice the
  * farthest any grain has gone since the start: a few L at most */
-#define SPREAD 4
+#define SPREAD 4.0
 
 /* What the suite knows a scene value must be. */
 enum { POSITIVE, NONNEG, RESTITUTION, COUNT };
