@@ -63,6 +63,7 @@ static const gt_param params[] = {
     {"direct", GT_FLAG, NULL, "", "direct O(T^2) sum instead of the FFT (for checking)", 0},
     {"stream", GT_FLAG, NULL, "", "bounded memory: log-spaced lags by a multiple-tau scheme", 0},
     {"ensemble", GT_FLAG, NULL, "", "each argument (or comma-joined file group) is one realisation", 0},
+    GT_MIXED_PARAM,
     {"per-grain", GT_STR, NULL, "", "also write each grain's MSD at every lag to this file", 0},
     {"vacf", GT_FLAG, NULL, "", "the velocity autocorrelation <v(t0).v(t0+tau)> of the horizontal velocity instead, from lag 0, with half its running integral (the Green-Kubo D)", 0},
     {"max-memory", GT_NUM, "4096", "MB", "refuse to hold more positions than this (full modes)", 0},
@@ -386,6 +387,9 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
     if (!res->scene) gt_die("out of memory");
     spacing sp;
     spacing_init(&sp, res->scene, name);
+    gt_unwrap wrap; /* positions packed wrapped (before gframe pack refused them): warned of */
+    double L;
+    gt_unwrap_init(&wrap, !c->vacf && gf_scene_get_double(res->scene, "L", &L) == GF_OK ? L : 0, GT_WRAP_WARN);
     double *xy = NULL; /* frame-major: T x n x 2 (positions, or velocities for --vacf) */
     size_t cap = 0;
     uint32_t n = 0;
@@ -394,6 +398,8 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
         need_field(&f, field, name);
         if (sp.T == 0) n = f.n;
+        if (sp.T == 0 && !c->vacf) gt_box_check(name, res->scene, &f, 0);
+        gt_unwrap_frame(&wrap, name, &f, sp.T);
         spacing_add(&sp, f.time);
         size_t T = (size_t)sp.T, per = (size_t)n * 2;
         if (T > cap) {
@@ -417,6 +423,7 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
         for (uint32_t i = 0; i < n; i++) dst[2 * i] = src[3 * i], dst[2 * i + 1] = src[3 * i + 1];
     }
     if (rc != GF_END) gt_die_reader(r, rc);
+    gt_unwrap_free(&wrap);
     if (sp.T == 0) gt_substrate_only(r, name);
     gf_reader_close(r);
     if (sp.T == 0) gt_die("%s: the window holds no frames", name);
@@ -723,7 +730,7 @@ static void summary(FILE *fp, const config *c, const result *res, int R, int ens
 }
 
 static void write_per_grain(const char *path, const config *c, const result *res, int R, const table *tb,
-                            int argc, char **argv, const gt_group *groups, int ng)
+                            int argc, char **argv, const gt_ensemble *ens)
 {
     gt_output out;
     FILE *fp = gt_text_open(path, &out);
@@ -737,7 +744,7 @@ static void write_per_grain(const char *path, const config *c, const result *res
             if (R > 1) p += sprintf(p, " msd_r%d_g%u[cm^2]", k, i);
             else p += sprintf(p, " msd_g%u[cm^2]", i);
         }
-    gt_table_header(fp, argc, argv, groups, ng, res[0].scene, names);
+    gt_ensemble_header(fp, argc, argv, ens, names);
     free(names);
     fprintf(fp, "# per-grain: each grain's MSD averaged over the time origins%s\n",
             R > 1 ? "; columns by realisation, then grain" : "");
@@ -776,14 +783,19 @@ int main(int argc, char **argv)
     int ng;
     gt_group *groups = gt_groups(o.args, o.nargs, ensemble, &ng);
     if (ensemble && ng < 2) gt_usage("--ensemble needs at least 2 realisations (errors come from their spread)");
+    if (gt_flag(&o, "mixed") && !ensemble) gt_usage("--mixed goes with --ensemble");
+    gt_ensemble ens;
+    gt_ensemble_init(&ens, groups, ng, gt_flag(&o, "mixed"));
+    gt_ensemble_open(&ens); /* a mixed ensemble is refused before any frame is read */
     result *res = xcalloc((size_t)ng, sizeof *res);
     for (int k = 0; k < ng; k++) {
         if (c.mode == MODE_STREAM) run_stream(&c, &groups[k], &o, &res[k]);
         else run_full(&c, &groups[k], &o, &res[k]);
+        gt_ensemble_add(&ens, k, res[k].scene);
     }
     table tb;
     combine(res, ng, ensemble, &tb);
-    if (pg) write_per_grain(pg, &c, res, ng, &tb, argc, argv, groups, ng);
+    if (pg) write_per_grain(pg, &c, res, ng, &tb, argc, argv, &ens);
     gt_output out;
     FILE *fp = gt_text_open(gt_str(&o, "output"), &out);
     /* an ensemble keeps its realisations: each one's grain-averaged MSD and
@@ -795,7 +807,7 @@ int main(int argc, char **argv)
     cp += sprintf(cp, "%s", c.vacf ? "lag[s] vacf[cm^2/s^2] stderr[cm^2/s^2] samples D-green-kubo[cm^2/s]"
                                    : "lag[s] msd[cm^2] stderr[cm^2] samples");
     for (int k = 0; per_real && k < ng; k++) cp += sprintf(cp, " msd_r%d[cm^2] stderr_r%d[cm^2]", k, k);
-    gt_table_header(fp, argc, argv, groups, ng, res[0].scene, cols);
+    gt_ensemble_header(fp, argc, argv, &ens, cols);
     free(cols);
     summary(fp, &c, res, ng, ensemble, &tb);
     if (c.vacf)
@@ -822,6 +834,7 @@ int main(int argc, char **argv)
     }
     free(res);
     free(tb.msd), free(tb.err), free(tb.samples);
+    gt_ensemble_free(&ens);
     gt_groups_free(groups, ng);
     gt_opts_free(&o);
     return 0;
