@@ -3,7 +3,11 @@
  * Kept as text because a scene must be readable by a person a year later with
  * nothing but `gframe info`, and because scene files, the scene record and
  * `gframe dump` headers then share one syntax.  Order is kept as set, so a
- * stream's scene reads in the order its producer declared its parameters.
+ * stream's scene reads in the order its producer declared its parameters;
+ * keys are found through a hash table beside the ordered arrays, so that
+ * parsing, copying and comparing scenes take time linear in their keys
+ * (a scene record may hold hundreds of thousands: gframe(5) bounds its text,
+ * not its keys).
  */
 #include <ctype.h>
 #include <errno.h>
@@ -16,6 +20,7 @@
 struct gf_scene {
     char **keys, **values;
     size_t n, cap;
+    size_t *slot, nslot;    /* open addressing: key index + 1, 0 empty; nslot a power of two */
     char **history;
     size_t nhist, caphist;
 };
@@ -32,6 +37,7 @@ void gf_scene_free(gf_scene *s)
     for (size_t i = 0; i < s->nhist; i++) free(s->history[i]);
     free(s->keys);
     free(s->values);
+    free(s->slot);
     free(s->history);
     free(s);
 }
@@ -54,11 +60,43 @@ static char *canon(const char *k)
     return c;
 }
 
+/* FNV-1a: keys are short and few collide. */
+static size_t hash(const char *k)
+{
+    uint64_t h = 1469598103934665603u;
+    for (; *k; k++) h = (h ^ (unsigned char)*k) * 1099511628211u;
+    return (size_t)(h ^ (h >> 29));
+}
+
 static long find(const gf_scene *s, const char *canon_key)
 {
-    for (size_t i = 0; i < s->n; i++)
-        if (!strcmp(s->keys[i], canon_key)) return (long)i;
-    return -1;
+    if (!s->nslot) return -1;
+    for (size_t j = hash(canon_key) & (s->nslot - 1);; j = (j + 1) & (s->nslot - 1)) {
+        size_t v = s->slot[j];
+        if (!v) return -1;
+        if (!strcmp(s->keys[v - 1], canon_key)) return (long)(v - 1);
+    }
+}
+
+static void place(gf_scene *s, size_t i)
+{
+    size_t j = hash(s->keys[i]) & (s->nslot - 1);
+    while (s->slot[j]) j = (j + 1) & (s->nslot - 1);
+    s->slot[j] = i + 1;
+}
+
+/* Room in the table for one more key: at most half full. */
+static int table_room(gf_scene *s)
+{
+    if (2 * (s->n + 1) <= s->nslot) return GF_OK;
+    size_t ns = s->nslot ? 2 * s->nslot : 64;
+    size_t *t = calloc(ns, sizeof *t);
+    if (!t) return GF_ENOMEM;
+    free(s->slot);
+    s->slot = t;
+    s->nslot = ns;
+    for (size_t i = 0; i < s->n; i++) place(s, i);
+    return GF_OK;
 }
 
 int gf_scene_set(gf_scene *s, const char *key, const char *value)
@@ -91,8 +129,14 @@ int gf_scene_set(gf_scene *s, const char *key, const char *value)
         }
         s->cap = c;
     }
+    if (table_room(s)) {
+        free(k);
+        free(v);
+        return GF_ENOMEM;
+    }
     s->keys[s->n] = k;
     s->values[s->n] = v;
+    place(s, s->n);
     s->n++;
     return GF_OK;
 }

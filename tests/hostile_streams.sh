@@ -112,4 +112,21 @@ done
     grep -q '^substrate: 3 scatterers' info.txt && grep -q '^index: present' info.txt
 ok $? "gframe info: 12 frames, a checkpoint, 3 scatterers, an index"
 
+# ---- item 7: scene parsing in time linear in its keys ------------------------------
+# 400,000 keys (a 1.9 MB file) hung every C tool (quadratic: minutes); the
+# time limit fails only a hang.
+passes "gframe verify reads a 400,000-key scene" "$G" verify scene-400k-keys.gfr
+passes "gframe info prints it" "$G" info scene-400k-keys.gfr
+grep -q '^  k399999 = 399999$' out.txt
+ok $? "gframe info shows its last key"
+passes "msd reads it" "$BIN/msd" scene-400k-keys.gfr
+passes "gframe cat copies it" "$G" cat -o cat400k.gfr scene-400k-keys.gfr
+py_passes "the Python reader reads it" expect scene-400k-keys.gfr scene-400k-keys.expect
+passes "a scene setting 1000 keys 200 times over" "$G" info scene-many-repeats.gfr
+grep -q '^  r999 = 199999$' out.txt && ! grep -q '^  r999 = 999$' out.txt
+ok $? "the last value of a repeated key is kept, at its first place"
+py_passes "the Python reader agrees" scene scene-many-repeats.gfr r999
+[ "$(cat out.txt)" = 199999 ] || [ -z "$PY" ]
+ok $? "r999 = 199999 in Python too"
+
 finish
