@@ -187,11 +187,13 @@ int gf_i_encode(int encoding, double quantum, const double *v, uint32_t n,
             double x = v[3 * (size_t)i + c];
             if (encoding == GF_ENC_F64) {
                 uint64_t u;
+                if (!isfinite(x)) goto not_finite;
                 memcpy(&u, &x, 8);
                 gf_i_put64(p, u);
             } else if (encoding == GF_ENC_F32) {
                 float f = (float)x;
                 uint32_t u;
+                if (!isfinite(f)) goto not_finite; /* also a double beyond the float range */
                 memcpy(&u, &f, 4);
                 gf_i_put32(p, u);
             } else {
@@ -209,6 +211,9 @@ int gf_i_encode(int encoding, double quantum, const double *v, uint32_t n,
     free(stage);
     *width = w;
     return rc;
+not_finite: /* gframe(5): values are finite numbers */
+    free(stage);
+    return GF_ERANGE;
 }
 
 int gf_i_decode(int encoding, double quantum, unsigned width, int delta,

@@ -65,7 +65,10 @@ void gf_i_zs_end(gf_i_zs *zs);
 /* Field codec.  Values are 3 n doubles (xyz per particle).
  * Encode: writes the block body (before deflate) into body, sets *width and
  * *delta_used.  prev (may be NULL) holds the previous frame's quantised
- * integers for delta coding; cur receives this frame's (for QUANT). */
+ * integers for delta coding; cur receives this frame's (for QUANT).
+ * GF_ERANGE for a value the encoding cannot hold: one that is not finite
+ * (gframe(5): values are finite numbers), beyond the float range for F32,
+ * or of |v / quantum| >= 2^52 for QUANT. */
 int gf_i_encode(int encoding, double quantum, const double *v, uint32_t n,
                 const int64_t *prev, int64_t *cur, gf_i_buf *body, unsigned *width);
 /* Decode a block body back into 3 n doubles.  prev/cur as above (prev needed

@@ -190,7 +190,10 @@ int gf_writer_resume(gf_writer **w, int fd, const char *name, const gf_write_opt
  * losslessly.  At most one, before the first frame. */
 int gf_writer_put_substrate(gf_writer *w, uint32_t n, const double *xy);
 /* Frame record with the fields f->fields (others are not stored).  Particle
- * count must match the first frame's.  Time must not decrease. */
+ * count must match the first frame's.  Time must not decrease.
+ * GF_ERANGE, the stream unchanged, for a value the field's encoding cannot
+ * hold: one that is not finite (gframe(5): values are finite numbers), beyond
+ * the float range for f32, too large for the quantum for quant. */
 int gf_writer_put_frame(gf_writer *w, const gf_frame *f);
 
 /* A checkpoint: a time, a step, and named binary items the program defines. */

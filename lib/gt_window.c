@@ -1,6 +1,8 @@
 /* gt_window.c -- what the tools that read trajectories share: the time
  * window, realisations for ensembles, and the header of text tables. */
+#include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -114,6 +116,65 @@ int gt_window_next(gf_reader *r, gt_window *w, gf_frame *f)
         }
         if (w->seen++ % w->every == 0) return GF_OK;
     }
+}
+
+static const char *const field_values[GF_NFIELDS] = {"positions", "velocities", "angular velocities"};
+static const char *const field_value[GF_NFIELDS] = {"position", "velocity", "angular velocity"};
+
+/* Exit 1 with "PROG: FILE: record R at byte B: frame at t = T s (step S)WHAT". */
+void gt_die_frame(gf_reader *r, const gf_frame *f, const char *what)
+{
+    const char *file = "?";
+    uint64_t rec = 0, off = 0;
+    gf_reader_where(r, &file, &rec, &off);
+    gt_die("%s: record %llu at byte %llu: frame at t = %.9g s (step %llu)%s", file, (unsigned long long)rec,
+           (unsigned long long)off, f->time, (unsigned long long)f->step, what);
+}
+
+void gt_frame_need(gf_reader *r, const gf_frame *f, unsigned fields)
+{
+    for (int k = 0; k < GF_NFIELDS; k++)
+        if ((fields & GF_FIELD_BIT(k)) && !(f->fields & GF_FIELD_BIT(k))) {
+            char what[64];
+            snprintf(what, sizeof what, " has no %s", field_values[k]);
+            gt_die_frame(r, f, what);
+        }
+}
+
+/* Exit naming the first grain whose value of field k is not finite, or,
+ * with bound, lies beyond it in a coordinate. */
+static void check_values(gf_reader *r, const gf_frame *f, int k, double bound)
+{
+    const double *v = f->data[k];
+    for (size_t i = 0; i < f->n; i++) {
+        const double *g = v + 3 * i;
+        if (fabs(g[0]) <= bound && fabs(g[1]) <= bound && fabs(g[2]) <= bound) continue; /* false for NaN */
+        char what[256];
+        if (!isfinite(g[0]) || !isfinite(g[1]) || !isfinite(g[2])) {
+            snprintf(what, sizeof what, ": grain %zu's %s is not finite (%.17g, %.17g, %.17g)", i, field_value[k], g[0],
+                     g[1], g[2]);
+        } else {
+            int c = !(fabs(g[0]) <= bound) ? 0 : !(fabs(g[1]) <= bound) ? 1 : 2;
+            snprintf(what, sizeof what,
+                     ": grain %zu is at %c = %.17g cm, beyond the +-%g cm any unwrapped trajectory stays within", i,
+                     "xyz"[c], g[c], bound);
+        }
+        gt_die_frame(r, f, what);
+    }
+}
+
+void gt_frame_finite(gf_reader *r, const gf_frame *f, unsigned fields)
+{
+    gt_frame_need(r, f, fields);
+    for (int k = 0; k < GF_NFIELDS; k++)
+        if (fields & GF_FIELD_BIT(k)) check_values(r, f, k, DBL_MAX);
+}
+
+void gt_frame_use(gf_reader *r, const gf_frame *f, unsigned fields)
+{
+    gt_frame_need(r, f, fields);
+    for (int k = 0; k < GF_NFIELDS; k++)
+        if (fields & GF_FIELD_BIT(k)) check_values(r, f, k, k == GF_POS ? GT_MAX_POSITION : DBL_MAX);
 }
 
 void gt_substrate_only(gf_reader *r, const char *name)

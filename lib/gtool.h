@@ -195,6 +195,25 @@ void gt_window_init(gt_window *w, const gt_opts *o);
  * GF_END returned: the window's frames are whole. */
 int gt_window_next(gf_reader *r, gt_window *w, gf_frame *f);
 
+/* The fields of a frame a tool uses, checked by one rule for every tool:
+ *  - each present: a frame may lack a field the one before had (gframe(5):
+ *    it breaks that field's chain), but a tool needing it cannot go on;
+ *  - (gt_frame_use) every value finite, and positions within
+ *    +-GT_MAX_POSITION cm, beyond which an unwrapped trajectory means
+ *    nothing (gransim's --init refuses the same, GS_MAX_UNWRAPPED).
+ * Otherwise exit 1 naming the frame, the grain and the values:
+ * "PROG: FILE: record R at byte B: frame at t = T s (step S): what".  Call
+ * right after the reader gave the frame (gt_window_next), so that the record
+ * named is the frame's.  gt_frame_need checks presence only (for gframe dump,
+ * which prints values as they are stored), gt_frame_finite presence and
+ * finite values (for gframe cat, which copies positions as they are). */
+#define GT_MAX_POSITION 1e7
+void gt_frame_use(gf_reader *r, const gf_frame *f, unsigned fields);
+void gt_frame_finite(gf_reader *r, const gf_frame *f, unsigned fields);
+void gt_frame_need(gf_reader *r, const gf_frame *f, unsigned fields);
+/* Exit 1 with "PROG: FILE: record R at byte B: frame at t = T s (step S)WHAT". */
+_Noreturn void gt_die_frame(gf_reader *r, const gf_frame *f, const char *what);
+
 /* A stream holding a substrate and no frames (mksubstrate's, given where a
  * trajectory is wanted): exit 1 saying so.  Call where a tool finds no frame,
  * or misses the scene keys of grains; returns when the stream is not one. */

@@ -112,6 +112,31 @@ done
     grep -q '^substrate: 3 scatterers' info.txt && grep -q '^index: present' info.txt
 ok $? "gframe info: 12 frames, a checkpoint, 3 scatterers, an index"
 
+# ---- item 5: a later frame lacks a field the first had ------------------------------
+# gframe(5) allows it ("a frame without a field breaks that field's chain"):
+# a tool needing the field names the frame; one not needing it reads on.
+nopos='record 5 at byte [0-9]+: frame at t = 0.03 s \(step 3000\) has no positions$'
+refuses "gframe dump: a frame without positions is named, no crash" "^gframe dump: missing-pos.gfr: $nopos" \
+    "$G" dump missing-pos.gfr
+refuses "gframe xyz: the same" "^gframe xyz: missing-pos.gfr: $nopos" "$G" xyz missing-pos.gfr
+refuses "msd: the same" "^msd: missing-pos.gfr: $nopos" "$BIN/msd" missing-pos.gfr
+refuses "rdf: the same" "^rdf: missing-pos.gfr: $nopos" "$BIN/rdf" missing-pos.gfr
+passes "gframe verify: a frame without a field is valid" "$G" verify missing-pos.gfr
+passes "msd --vacf reads the velocities of missing-pos.gfr" "$BIN/msd" --vacf missing-pos.gfr
+passes "gframe cat copies missing-pos.gfr" "$G" cat -o cat.gfr missing-pos.gfr
+passes "... and the copy verifies" "$G" verify cat.gfr
+novel='record 4 at byte [0-9]+: frame at t = 0.02 s \(step 2000\) has no velocities$'
+refuses "gframe dump: a frame without velocities is named" "^gframe dump: missing-vel.gfr: $novel" "$G" dump missing-vel.gfr
+refuses "vdf: the same" "^vdf: missing-vel.gfr: $novel" "$BIN/vdf" --blocks 2 missing-vel.gfr
+refuses "msd --vacf: the same" "^msd: missing-vel.gfr: $novel" "$BIN/msd" --vacf missing-vel.gfr
+passes "gframe xyz writes frames without velocities (zero velocities)" "$G" xyz missing-vel.gfr
+passes "gframe dump --fields pos of missing-vel.gfr" "$G" dump --fields pos missing-vel.gfr
+py_refuses "stack('pos') names the frame without positions (not 'the stream has no pos')" \
+    "missing-pos.gfr: $nopos" stack missing-pos.gfr pos
+py_refuses "stack('vel') names the frame without velocities" "missing-vel.gfr: $novel" stack missing-vel.gfr vel
+py_passes "iteration gives the frame without positions (pos None)" iter missing-pos.gfr
+py_passes "stack('vel') of missing-pos.gfr" stack missing-pos.gfr vel
+
 # ---- item 7: scene parsing in time linear in its keys ------------------------------
 # 400,000 keys (a 1.9 MB file) hung every C tool (quadratic: minutes); the
 # time limit fails only a hang.
@@ -129,4 +154,35 @@ py_passes "the Python reader agrees" scene scene-many-repeats.gfr r999
 [ "$(cat out.txt)" = 199999 ] || [ -z "$PY" ]
 ok $? "r999 = 199999 in Python too"
 
+# ---- item 13: non-finite and absurd values ---------------------------------------
+nan="record 4 at byte 841: frame at t = 0.02 s \(step 2000\): grain 1's position is not finite \(nan, 1.0858000000000001, 0.22\)"
+for cmd in msd rdf "gframe xyz" "gframe cat -o nan.gfr"; do
+    # shellcheck disable=SC2086
+    refuses "${cmd%% -o*}: a NaN position is refused, naming frame and grain" "^${cmd%% -o*}: nan-pos.gfr: $nan" $BIN/$cmd nan-pos.gfr
+done
+[ ! -e nan.gfr ]
+ok $? "gframe cat leaves no output"
+passes "gframe dump prints it as stored" "$G" dump nan-pos.gfr
+grep -q '^0.02 1 nan ' out.txt
+ok $? "... as nan"
+py_refuses "stack('pos') refuses it" "nan-pos.gfr: $nan" stack nan-pos.gfr pos
+py_refuses "run[2].check() names it" "nan-pos.gfr: $nan" check nan-pos.gfr 2
+py_passes "run[1].check() passes the frame before" check nan-pos.gfr 1
+py_passes "iteration gives it as stored" iter nan-pos.gfr
+inf="record 5 at byte 974: frame at t = 0.03 s \(step 3000\): grain 2's velocity is not finite \(1.059999942779541, inf, 0.019999999552965164\)"
+refuses "vdf: an infinite velocity" "^vdf: inf-vel.gfr: $inf" "$BIN/vdf" --blocks 2 inf-vel.gfr
+refuses "msd --vacf: the same" "^msd: inf-vel.gfr: $inf" "$BIN/msd" --vacf inf-vel.gfr
+refuses "gframe xyz: the same" "^gframe xyz: inf-vel.gfr: $inf" "$G" xyz inf-vel.gfr
+py_refuses "stack('vel') refuses it" "inf-vel.gfr: $inf" stack inf-vel.gfr vel
+far="record 4 at byte 841: frame at t = 0.02 s \(step 2000\): grain 1 is at x = 1.0000000000000001e\+300 cm, beyond the \+-1e\+07 cm any unwrapped trajectory stays within"
+for cmd in msd rdf "gframe xyz"; do
+    # shellcheck disable=SC2086
+    refuses "$cmd: x = 1e300 cm is refused, not wrapped" "^$cmd: far-pos.gfr: $far" $BIN/$cmd far-pos.gfr
+done
+passes "gframe verify: a finite position is valid" "$G" verify far-pos.gfr
+passes "gframe cat copies it as it is (f64)" "$G" cat -o far.gfr far-pos.gfr
+refuses "gframe cat --encoding quant: too large for the quantum, named" \
+    "^gframe cat: far-pos.gfr: record 4 at byte 841: frame at t = 0.02 s \(step 2000\): a value too large for the quant encoding's quantum" \
+    "$G" cat --encoding quant -o farq.gfr far-pos.gfr
+py_refuses "stack('pos') refuses it" "far-pos.gfr: $far" stack far-pos.gfr pos
 finish

@@ -264,6 +264,13 @@ static int run_cat(gt_opts *o, int argc, char **argv)
     for (; rc == GF_OK; rc = gt_window_next(r, &win, &f)) {
         f.fields &= fields;
         rc = gf_writer_put_frame(w, &f);
+        if (rc == GF_ERANGE) {
+            /* a value the output's encoding cannot hold: say which */
+            gf_writer_abandon(w);
+            gt_output_abort(&out);
+            gt_frame_finite(r, &f, f.fields);
+            gt_die_frame(r, &f, ": a value too large for the quant encoding's quantum (try --encoding f64)");
+        }
         if (rc) writer_failed(w, &out, rc);
     }
     if (rc != GF_END) {
@@ -343,6 +350,9 @@ static int run_dump(gt_opts *o, int argc, char **argv)
             if (all) print_columns(fp, fields);
             checked = 1;
         }
+        /* a later frame may lack a field the first had (gframe(5)): the
+         * columns cannot be filled */
+        gt_frame_need(r, &f, fields);
         uint32_t lo = only >= 0 ? (uint32_t)only : 0, hi = only >= 0 ? (uint32_t)only + 1 : f.n;
         for (uint32_t i = lo; i < hi; i++) {
             fprintf(fp, "%.17g %u", f.time, i);
@@ -621,7 +631,7 @@ static int run_xyz(gt_opts *o, int argc, char **argv)
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
         int hv = (f.fields & GF_FIELD_BIT(GF_VEL)) != 0;
-        if (!(f.fields & GF_FIELD_BIT(GF_POS))) gt_die("the stream has no positions");
+        gt_frame_use(r, &f, GF_FIELD_BIT(GF_POS) | (hv ? GF_FIELD_BIT(GF_VEL) : 0));
         fprintf(fp, "%u\n", f.n + ns);
         if (L > 0) fprintf(fp, "Lattice=\"%.9g 0 0 0 %.9g 0 0 0 %.9g\" pbc=\"T T F\" ", L, L, h);
         fprintf(fp, "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 Time=%.17g\n", f.time);

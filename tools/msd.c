@@ -218,10 +218,11 @@ static gf_reader *open_group(const gt_group *g, gt_window *win, const gt_opts *o
 
 static const char *group_name(const gt_group *g) { return strcmp(g->paths[0], "-") ? g->paths[0] : "(stdin)"; }
 
-static void need_field(const gf_frame *f, int field, const char *name)
+/* The field of every frame: present, finite, positions within bounds
+ * (gt_frame_use), and grains to average over. */
+static void need_field(gf_reader *r, const gf_frame *f, int field, const char *name)
 {
-    if (!(f->fields & GF_FIELD_BIT(field)))
-        gt_die("%s: the stream holds no %s", name, field == GF_POS ? "positions" : "velocities");
+    gt_frame_use(r, f, GF_FIELD_BIT(field));
     if (f->n == 0) gt_die("%s: the stream holds no grains", name);
 }
 
@@ -392,7 +393,7 @@ static void run_full(const config *c, const gt_group *g, const gt_opts *o, resul
     gf_frame f;
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
-        need_field(&f, field, name);
+        need_field(r, &f, field, name);
         if (sp.T == 0) n = f.n;
         spacing_add(&sp, f.time);
         size_t T = (size_t)sp.T, per = (size_t)n * 2;
@@ -562,7 +563,7 @@ static void run_stream(const config *c, const gt_group *g, const gt_opts *o, res
     gf_frame f;
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
-        need_field(&f, GF_POS, name);
+        need_field(r, &f, GF_POS, name);
         if (sp.T == 0) {
             s.n = f.n;
             cur = xmalloc((size_t)f.n * 2 * sizeof(double));

@@ -436,8 +436,7 @@ static void read_realisation(const gt_group *gr, const gt_opts *o, geometry *g, 
     gf_frame f;
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
-        if (!(f.fields & GF_FIELD_BIT(GF_POS)))
-            gt_die("%s: the frame at t = %.17g has no positions", name, f.time);
+        gt_frame_use(r, &f, GF_FIELD_BIT(GF_POS)); /* present, finite, not absurd: never wrapped silently */
         if (b->frames == 0) {
             if (f.n < 2) gt_die("%s: %u grain%s: g(r) needs at least 2", name, f.n, f.n == 1 ? "" : "s");
             b->n = f.n;

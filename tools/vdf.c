@@ -136,7 +136,7 @@ static void read_velocities(const gt_opts *o, const gt_group *g, velocities *vel
     gf_frame f;
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
-        if (!(f.fields & GF_FIELD_BIT(GF_VEL))) gt_die("%s: frame at t = %.9g s has no velocities", g->paths[0], f.time);
+        gt_frame_use(r, &f, GF_FIELD_BIT(GF_VEL));
         if (vel->frames == 0) vel->grains = f.n;
         size_t need = vel->len + 2 * (size_t)f.n;
         if (need > vel->cap) {

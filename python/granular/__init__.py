@@ -48,9 +48,13 @@ Trajectory
                                  on regular files;
                                  the input after the window is still read
                                  (not decoded), so damage there is reported.
-    stack(field='pos', t_from=None, t_to=None, every=1)
+    stack(field='pos', t_from=None, t_to=None, every=1, check=True)
                                  (times, values): (T,) and (T, N, 3) arrays
-                                 of one field over a window.
+                                 of one field over a window.  Every frame
+                                 must hold the field, and with check, as
+                                 for the C analysis tools, finite values
+                                 and positions within +-1e7 cm: ValueError
+                                 naming the frame and grain otherwise.
     len(trajectory), trajectory[i], trajectory[-1], trajectory[a:b]
                                  by the frame index of each file (read from
                                  the file when it matches it, else rebuilt
@@ -62,7 +66,12 @@ Trajectory
 Frame
     time (s), step, n (grains), and pos (cm, unwrapped), vel (cm/s), omega
     (rad/s): (N, 3) float64 arrays, or None for a field not decoded or not
-    in the stream; frame['vel'] is frame.vel; fields names those present.
+    in this frame (gframe(5) lets a frame lack a field the ones before it
+    have); frame['vel'] is frame.vel; fields names those present; where is
+    (file, record, byte offset) of the frame's record.  Values are as
+    stored (a NaN too, which gframe(5) forbids and gframe verify reports);
+    frame.check('pos', ...) applies the analysis tools' rule (present,
+    finite, positions within +-1e7 cm), ValueError naming the grain.
 
     f64 values are the stored doubles; f32 values the stored floats, as
     float64; quant values Q q, the same doubles as the C reader's, within

@@ -8,10 +8,14 @@ change, and the times, which must not decrease within a file and must
 increase from one file to the next.  The checks run in the C reader's
 order, so that both readers name the same fault.
 """
+import numpy as np
+
 from .codec import Block, decode_blocks
 from .errors import Damage
 from .layout import (BLOCK_DELTA, BLOCK_HEADER, BLOCK_HEADER_LEN, F32, F64, FIELDS, FRAME_PREFIX,
                      FRAME_PREFIX_LEN, MAX_GRAINS, QUANT, inflatable, inflate)
+
+FIELD_VALUES = ("positions", "velocities", "angular velocities")
 
 _WIDTH = {F64: 8, F32: 4}
 
@@ -22,11 +26,12 @@ class Frame:
     (cm/s), omega (rad/s).  A field not asked for, or not in the stream, is
     None.  frame['pos'] is frame.pos."""
 
-    __slots__ = ("time", "step", "n", "pos", "vel", "omega")
+    __slots__ = ("time", "step", "n", "pos", "vel", "omega", "where")
 
-    def __init__(self, time, step, n, pos=None, vel=None, omega=None):
+    def __init__(self, time, step, n, pos=None, vel=None, omega=None, where=None):
         self.time, self.step, self.n = time, step, n
         self.pos, self.vel, self.omega = pos, vel, omega
+        self.where = where  # (file, record, byte offset) of the frame's record, for messages
 
     @property
     def fields(self):
@@ -38,9 +43,54 @@ class Frame:
             raise KeyError(field)
         return getattr(self, field)
 
+    def check(self, *fields):
+        """The C analysis tools' rule for the fields named (default: those
+        the frame holds): each present, every value finite, positions
+        within +-1e7 cm.  ValueError naming the frame and the grain
+        otherwise; returns the frame."""
+        for field in fields or self.fields:
+            check_values(self, field)
+        return self
+
     def __repr__(self):
         return "Frame(time=%r, step=%d, n=%d, fields=%s)" % (self.time, self.step, self.n,
                                                            ",".join(self.fields) or "none")
+
+
+# The largest |coordinate| of a position the analyses accept (cm): as the C
+# tools' GT_MAX_POSITION (lib/gtool.h) and gransim's --init check.
+MAX_POSITION = 1e7
+FIELD_VALUE = ("position", "velocity", "angular velocity")
+
+
+def frame_error(frame, what):
+    """A ValueError about a frame, in the C tools' form:
+    'FILE: record R at byte B: frame at t = T s (step S)WHAT'."""
+    file, record, offset = frame.where or ("?", 0, 0)
+    return ValueError("%s: record %d at byte %d: frame at t = %.9g s (step %d)%s"
+                      % (file, record, offset, frame.time, frame.step, what))
+
+
+def check_values(frame, field):
+    """The rule of the C tools (gt_frame_use) for a field a analysis uses:
+    present in the frame, every value finite, and positions within
+    +-MAX_POSITION cm, beyond which an unwrapped trajectory means nothing.
+    ValueError naming the frame, the grain and its values otherwise."""
+    k = FIELDS.index(field)
+    v = frame[field]
+    if v is None:
+        raise frame_error(frame, " has no %s" % FIELD_VALUES[k])
+    bound = MAX_POSITION if field == "pos" else np.finfo(np.float64).max
+    with np.errstate(invalid="ignore"):
+        bad = ~(np.abs(v) <= bound)  # also true for NaN
+    if not bad.any():
+        return
+    i, c = (int(x) for x in np.argwhere(bad)[0])
+    g = v[i]
+    if not np.isfinite(g).all():
+        raise frame_error(frame, ": grain %d's %s is not finite (%.17g, %.17g, %.17g)" % (i, FIELD_VALUE[k], *g))
+    raise frame_error(frame, ": grain %d is at %s = %.17g cm, beyond the +-%g cm any unwrapped trajectory stays "
+                             "within" % (i, "xyz"[c], g[c], MAX_POSITION))
 
 
 class FrameDecoder:
@@ -79,10 +129,11 @@ class FrameDecoder:
         self.break_chains()
         self.last_time = None
 
-    def decode(self, payload, file_frames):
+    def decode(self, payload, file_frames, where=None):
         """The Frame in a FRAM payload, its fields to be filled by flush();
-        file_frames: frames already read in this file.  Damage when the
-        record is malformed."""
+        file_frames: frames already read in this file; where: (file, record,
+        offset) of the record, for messages.  Damage when the record is
+        malformed."""
         size = len(payload)
         if size < FRAME_PREFIX_LEN:
             raise Damage("format", "frame record too short")
@@ -101,7 +152,7 @@ class FrameDecoder:
             raise Damage("format", "frame time goes back")
         if file_frames == 0 and self.prev_file_last_time is not None and not time > self.prev_file_last_time:
             raise Damage("sequence", "its first frame is not later than the previous file's last")
-        frame = Frame(time, step, n)
+        frame = Frame(time, step, n, where=where)
         blocks = []
         seen = set()
         at = FRAME_PREFIX_LEN

@@ -10,6 +10,8 @@ MDAnalysis holds coordinates in float32, whatever the stream's encoding.
 """
 import numpy as np
 
+from .frames import check_values
+
 
 def to_mdanalysis(trajectory, wrap=False, t_from=None, t_to=None, every=1, velocities=True):
     """An MDAnalysis Universe holding the frames of a window of trajectory
@@ -18,7 +20,9 @@ def to_mdanalysis(trajectory, wrap=False, t_from=None, t_to=None, every=1, veloc
     wrapped into [0, L) as gframe xyz does, velocities when the stream has
     them and velocities is true, box dimensions (L, L, gap, 90, 90, 90)
     from the scene (gap 1 when the scene has none, as gframe xyz; no box
-    when it has no L).  MDAnalysis keeps one frame interval: ts.time is
+    when it has no L).  Every frame must hold finite positions within
+    +-1e7 cm, and finite velocities when it has them (ValueError naming the
+    frame and grain otherwise).  MDAnalysis keeps one frame interval: ts.time is
     the first frame's time plus the mean interval times the frame number
     (gransim's frames are evenly spaced to within one integration step).
     ImportError when MDAnalysis is not installed."""
@@ -35,8 +39,9 @@ def to_mdanalysis(trajectory, wrap=False, t_from=None, t_to=None, every=1, veloc
     fields = ("pos", "vel") if velocities else ("pos",)
     times, pos, vel = [], [], []
     for frame in trajectory.window(t_from, t_to, every, fields=fields):
-        if frame.pos is None:
-            raise ValueError("%s: the stream has no positions" % trajectory.paths[0])
+        check_values(frame, "pos")  # present, finite, within bounds: as the C tools
+        if frame.vel is not None and velocities:
+            check_values(frame, "vel")
         times.append(frame.time)
         pos.append(frame.pos)
         vel.append(frame.vel)

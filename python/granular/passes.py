@@ -127,7 +127,7 @@ class Pass:
             rtype, payload = f.next_record()
             if rtype == FRAME:
                 try:
-                    frame = self.decoder.decode(payload, f.frames)
+                    frame = self.decoder.decode(payload, f.frames, (f.name, f.rec_record, f.rec_offset))
                 except Damage as d:
                     raise f.error(d) from None
                 f.frames += 1

@@ -21,7 +21,7 @@ import numpy as np
 
 from .errors import Damage, FormatError
 from .layout import FIELDS, FRAME, FRAME_KEY, FRAME_PREFIX, RECORD_HEADER_LEN
-from .frames import FrameDecoder
+from .frames import FrameDecoder, check_values
 from .passes import CHUNK_BYTES, window
 from .streamfile import INDEX_DTYPE, StreamFile
 
@@ -117,9 +117,15 @@ class Trajectory:
         want = self._want if fields is None else parse_fields(fields)
         return window(self.paths, self._first, want, t_from, t_to, int(every), fresh=self._take_fresh())
 
-    def stack(self, field="pos", t_from=None, t_to=None, every=1):
+    def stack(self, field="pos", t_from=None, t_to=None, every=1, check=True):
         """(times, values): the frame times (T,) and one field of every
         frame of the window (T, N, 3), float64, only that field decoded.
+        Every frame must hold the field (a frame may lack one, gframe(5),
+        but then there is no array to stack); with check (the default), as
+        the C analysis tools, every value must be finite and positions
+        within +-1e7 cm: ValueError naming the frame and the grain
+        otherwise ('FILE: record R at byte B: frame at t = T s (step S):
+        ...').  check=False gives values as stored.
         (For several fields, one pass reads the file once:
         frames = list(t.window(...)); numpy.stack([f.vel for f in frames]).)"""
         if field not in FIELDS:
@@ -130,8 +136,8 @@ class Trajectory:
                         chunk=1 << 62, fresh=self._take_fresh())
         for frame in frames:
             v = frame[field]
-            if v is None:
-                raise ValueError("%s: the stream has no %s" % (self.paths[0], field))
+            if v is None or check:
+                check_values(frame, field)
             times.append(frame.time)
             values.append(v)
         if not values:
@@ -277,7 +283,7 @@ class Trajectory:
             if rtype != FRAME:
                 continue
             try:
-                frame = decoder.decode(payload, f.frames)
+                frame = decoder.decode(payload, f.frames, (f.name, f.rec_record, f.rec_offset))
             except Damage as d:
                 raise f.error(d) from None
             f.frames += 1

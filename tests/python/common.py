@@ -11,6 +11,8 @@ import sys
 
 import numpy as np
 
+from granular.errors import KINDS
+
 FIELDS = ("pos", "vel", "omega")
 COLUMNS = {"x": "pos", "vx": "vel", "wx": "omega"}  # the first column of each field's triple
 
@@ -61,8 +63,13 @@ def gframe_dump(gframe, paths, *options):
 
 
 def error_location(message):
-    """(file, record, offset) from a message 'PROG CMD: FILE: record R at byte B: ...'."""
-    m = re.search(r"^gframe \w+: (.*): record (\d+) at byte (\d+): ", message, re.M)
+    """(file, record, offset) from a reader's message 'PROG CMD: FILE: record R
+    at byte B: KIND ...', KIND one of the damage the readers report
+    (granular.errors.KINDS); None for any other message (a tool's own
+    verdict on a frame, 'record R at byte B: frame at t = ...', is not one
+    the Python reader gives)."""
+    kinds = "|".join(re.escape(k) for k in KINDS.values())
+    m = re.search(r"^gframe \w+: (.*): record (\d+) at byte (\d+): (?:%s)" % kinds, message, re.M)
     return (m.group(1), int(m.group(2)), int(m.group(3))) if m else None
 
 
