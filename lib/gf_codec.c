@@ -94,17 +94,21 @@ int gf_i_deflate(gf_i_zs *zs, gf_i_buf *dst, const void *src, size_t len, int le
     return GF_OK;
 }
 
+static int inflate_start(gf_i_zs *zs)
+{
+    if (zs->ready == 2) return inflateReset(&zs->z) == Z_OK ? GF_OK : GF_EZLIB;
+    gf_i_zs_end(zs);
+    memset(&zs->z, 0, sizeof zs->z);
+    if (inflateInit2(&zs->z, -15) != Z_OK) return GF_EZLIB;
+    zs->ready = 2;
+    return GF_OK;
+}
+
 int gf_i_inflate(gf_i_zs *zs, void *out, size_t raw_len, const void *src, size_t comp_len)
 {
     if (raw_len > UINT32_MAX || comp_len > UINT32_MAX) return GF_ELIMIT;
-    if (zs->ready == 2) {
-        if (inflateReset(&zs->z) != Z_OK) return GF_EZLIB;
-    } else {
-        gf_i_zs_end(zs);
-        memset(&zs->z, 0, sizeof zs->z);
-        if (inflateInit2(&zs->z, -15) != Z_OK) return GF_EZLIB;
-        zs->ready = 2;
-    }
+    int rc = inflate_start(zs);
+    if (rc) return rc;
     zs->z.next_in = (Bytef *)src;
     zs->z.avail_in = (uInt)comp_len;
     zs->z.next_out = out;
@@ -113,6 +117,44 @@ int gf_i_inflate(gf_i_zs *zs, void *out, size_t raw_len, const void *src, size_t
     size_t got = raw_len - zs->z.avail_out;
     if (zr != Z_STREAM_END || got != raw_len || zs->z.avail_in != 0) return GF_EFORMAT;
     return GF_OK;
+}
+
+int gf_i_inflate_buf(gf_i_zs *zs, gf_i_buf *b, size_t raw_len, const void *src, size_t comp_len)
+{
+    b->len = 0;
+    if (raw_len > UINT32_MAX || comp_len > UINT32_MAX) return GF_ELIMIT;
+    if (!b->cap && gf_i_buf_reserve(b, 1)) return GF_ENOMEM; /* zlib wants somewhere to write, even nothing */
+    if (b->cap >= raw_len) { /* the usual case after the first frame: one call */
+        int rc = gf_i_inflate(zs, b->data, raw_len, src, comp_len);
+        if (!rc) b->len = raw_len;
+        return rc;
+    }
+    int rc = inflate_start(zs);
+    if (rc) return rc;
+    zs->z.next_in = (Bytef *)src;
+    zs->z.avail_in = (uInt)comp_len;
+    for (;;) {
+        if (b->len == b->cap) {
+            /* grow with what the data really give: doubling, never past raw_len */
+            size_t want = b->cap < (1u << 20) ? (1u << 20) : 2 * b->cap;
+            if (want > raw_len) want = raw_len;
+            if (gf_i_buf_reserve(b, want)) return GF_ENOMEM;
+        }
+        size_t room = (b->cap < raw_len ? b->cap : raw_len) - b->len;
+        if (room == 0) break; /* raw_len bytes out: the stream must end here */
+        zs->z.next_out = b->data + b->len;
+        zs->z.avail_out = (uInt)room;
+        int zr = inflate(&zs->z, Z_NO_FLUSH);
+        b->len += room - zs->z.avail_out;
+        if (zr == Z_STREAM_END) return b->len == raw_len && zs->z.avail_in == 0 ? GF_OK : GF_EFORMAT;
+        if (zr != Z_OK) return GF_EFORMAT; /* corrupt, or the input ran out (Z_BUF_ERROR) */
+    }
+    /* exactly raw_len bytes so far: only the end of the stream may follow */
+    unsigned char extra;
+    zs->z.next_out = &extra;
+    zs->z.avail_out = 1;
+    int zr = inflate(&zs->z, Z_FINISH);
+    return zr == Z_STREAM_END && zs->z.avail_out == 1 && zs->z.avail_in == 0 ? GF_OK : GF_EFORMAT;
 }
 
 void gf_i_shuffle(unsigned char *dst, const unsigned char *src, size_t m, unsigned w)
@@ -160,7 +202,7 @@ int gf_i_encode(int encoding, double quantum, const double *v, uint32_t n,
     unsigned w = 8;
     if (encoding == GF_ENC_F32) w = 4;
     if (encoding == GF_ENC_QUANT) {
-        if (!(quantum > 0) || !isfinite(quantum)) return GF_EINVAL;
+        if (!gf_i_quantum_ok(quantum)) return GF_EINVAL;
         uint64_t maxz = 0;
         for (uint32_t i = 0; i < n; i++)
             for (int c = 0; c < 3; c++) {
@@ -216,50 +258,73 @@ not_finite: /* gframe(5): values are finite numbers */
     return GF_ERANGE;
 }
 
+/* Values are gathered from the byte planes a piece at a time: each plane's
+ * part of a piece is a short sequential sweep (vectorisable), the piece's
+ * accumulator stays in the first-level cache, and no scratch array as long
+ * as the block is needed. */
+#define DECODE_PIECE 1024
+
 int gf_i_decode(int encoding, double quantum, unsigned width, int delta,
-                const unsigned char *body, size_t body_len, uint32_t n,
-                const int64_t *prev, int64_t *cur, double *v)
+                const unsigned char *body, size_t body_len, uint32_t n, int64_t *chain, double *v)
 {
     size_t m = (size_t)n * 3;
     unsigned w = encoding == GF_ENC_F64 ? 8 : encoding == GF_ENC_F32 ? 4 : width;
     if (encoding < 0 || encoding >= GF_NENCODINGS || w < 1 || w > 8) return GF_EFORMAT;
-    if (encoding == GF_ENC_QUANT && (!(quantum > 0) || !isfinite(quantum))) return GF_EFORMAT;
+    if (encoding == GF_ENC_QUANT && !gf_i_quantum_ok(quantum)) return GF_EFORMAT;
     if (encoding != GF_ENC_QUANT && delta) return GF_EFORMAT;
     if (body_len != m * w) return GF_EFORMAT;
-    if (delta && !prev) return GF_ESTATE;
-    /* Gather the byte planes into whole values, one plane at a time: each
-     * pass is a sequential, vectorisable sweep, which keeps decoding cheap
-     * next to inflate.  cur doubles as the accumulator. */
-    uint64_t *acc = (uint64_t *)cur;
-    for (size_t j = 0; j < m; j++) acc[j] = body[j];
-    for (unsigned k = 1; k < w; k++) {
-        const unsigned char *plane = body + (size_t)k * m;
-        unsigned shift = 8 * k;
-        for (size_t j = 0; j < m; j++) acc[j] |= (uint64_t)plane[j] << shift;
-    }
+    if (encoding == GF_ENC_QUANT && !chain) return GF_ESTATE;
+    uint64_t acc[DECODE_PIECE];
     for (int c = 0; c < 3; c++) {
-        uint64_t *a = acc + (size_t)c * n;
-        const int64_t *pv = prev ? prev + (size_t)c * n : NULL;
-        double *out = v + c;
-        if (encoding == GF_ENC_F64) {
-            for (uint32_t i = 0; i < n; i++) memcpy(&out[3 * (size_t)i], &a[i], 8);
-        } else if (encoding == GF_ENC_F32) {
-            for (uint32_t i = 0; i < n; i++) {
-                uint32_t u = (uint32_t)a[i];
-                float f;
-                memcpy(&f, &u, 4);
-                out[3 * (size_t)i] = f;
+        for (uint32_t i0 = 0; i0 < n; i0 += DECODE_PIECE) {
+            uint32_t len = n - i0 < DECODE_PIECE ? n - i0 : DECODE_PIECE;
+            size_t at = (size_t)c * n + i0; /* component-major index of the piece's first value */
+            for (uint32_t j = 0; j < len; j++) acc[j] = body[at + j];
+            for (unsigned k = 1; k < w; k++) {
+                const unsigned char *plane = body + (size_t)k * m + at;
+                unsigned shift = 8 * k;
+                for (uint32_t j = 0; j < len; j++) acc[j] |= (uint64_t)plane[j] << shift;
             }
-        } else {
-            int64_t *q = (int64_t *)a;
-            for (uint32_t i = 0; i < n; i++) {
-                int64_t d = unzigzag(a[i]);
-                q[i] = delta ? (int64_t)((uint64_t)d + (uint64_t)pv[i]) : d; /* wraps, never UB */
-                out[3 * (size_t)i] = (double)q[i] * quantum;
+            double *out = v + 3 * (size_t)i0 + c;
+            if (encoding == GF_ENC_F64) {
+                for (uint32_t j = 0; j < len; j++) memcpy(&out[3 * (size_t)j], &acc[j], 8);
+            } else if (encoding == GF_ENC_F32) {
+                for (uint32_t j = 0; j < len; j++) {
+                    uint32_t u = (uint32_t)acc[j];
+                    float f;
+                    memcpy(&f, &u, 4);
+                    out[3 * (size_t)j] = f;
+                }
+            } else {
+                int64_t *q = chain + at;
+                for (uint32_t j = 0; j < len; j++) {
+                    int64_t d = unzigzag(acc[j]);
+                    q[j] = delta ? (int64_t)((uint64_t)d + (uint64_t)q[j]) : d; /* wraps, never UB */
+                    out[3 * (size_t)j] = (double)q[j] * quantum;
+                }
             }
         }
     }
     return GF_OK;
+}
+
+int gf_i_finite(int encoding, const unsigned char *body, uint32_t n, size_t *bad)
+{
+    size_t m = (size_t)n * 3;
+    /* an IEEE value is not finite when its exponent bits are all ones: in
+     * binary64 bits 52..62 (bytes 6 and 7), in binary32 bits 23..30 (bytes
+     * 2 and 3); the shuffled planes hold those bytes of every value */
+    const unsigned char *lo, *hi;
+    unsigned char lomask;
+    if (encoding == GF_ENC_F64) lo = body + 6 * m, hi = body + 7 * m, lomask = 0xf0;
+    else if (encoding == GF_ENC_F32) lo = body + 2 * m, hi = body + 3 * m, lomask = 0x80;
+    else return 1; /* quant: |Q| < 2^63 and q <= 2^960, so Q q is finite */
+    for (size_t j = 0; j < m; j++)
+        if ((hi[j] & 0x7f) == 0x7f && (lo[j] & lomask) == lomask) {
+            *bad = j;
+            return 0;
+        }
+    return 1;
 }
 
 void gf_i_rechdr_put(unsigned char *h, uint32_t type, uint64_t len, uint32_t crc)

@@ -60,6 +60,11 @@ int gf_i_deflate(gf_i_zs *zs, gf_i_buf *dst, const void *src, size_t len, int le
 /* Raw inflate of exactly raw_len bytes from src[comp_len] into out; GF_EZLIB
  * or GF_EFORMAT when the data do not inflate to exactly raw_len bytes. */
 int gf_i_inflate(gf_i_zs *zs, void *out, size_t raw_len, const void *src, size_t comp_len);
+/* The same into b (its contents replaced; b->len = raw_len after), growing b
+ * with the output really produced, never by the claimed raw_len alone: data
+ * that claim more than they inflate to cost only what they do inflate to.
+ * GF_ENOMEM when b cannot grow. */
+int gf_i_inflate_buf(gf_i_zs *zs, gf_i_buf *b, size_t raw_len, const void *src, size_t comp_len);
 void gf_i_zs_end(gf_i_zs *zs);
 
 /* Field codec.  Values are 3 n doubles (xyz per particle).
@@ -71,12 +76,20 @@ void gf_i_zs_end(gf_i_zs *zs);
  * or of |v / quantum| >= 2^52 for QUANT. */
 int gf_i_encode(int encoding, double quantum, const double *v, uint32_t n,
                 const int64_t *prev, int64_t *cur, gf_i_buf *body, unsigned *width);
-/* Decode a block body back into 3 n doubles.  prev/cur as above (prev needed
- * when delta, NULL otherwise); cur (3 n values) is needed for every encoding,
- * as scratch for f64 and f32. */
+/* Decode a block body back into 3 n doubles v (xyz per particle).  For
+ * QUANT, chain (3 n values, component-major) holds the previous frame's
+ * integers when delta is set and receives this frame's: the delta chain,
+ * updated in place; NULL for F64 and F32, which need no other memory. */
 int gf_i_decode(int encoding, double quantum, unsigned width, int delta,
-                const unsigned char *body, size_t body_len, uint32_t n,
-                const int64_t *prev, int64_t *cur, double *v);
+                const unsigned char *body, size_t body_len, uint32_t n, int64_t *chain, double *v);
+/* 1 when every value of a block body is finite; 0 otherwise, with *bad the
+ * component-major index (component * n + grain) of the first that is not.
+ * Quant values always are (gf_i_quantum_ok). */
+int gf_i_finite(int encoding, const unsigned char *body, uint32_t n, size_t *bad);
+/* A quantum the format allows: positive and at most 2^960, so that Q q is
+ * finite for every stored integer Q (|Q| <= 2^63). */
+#define GF_MAX_QUANTUM 0x1p960
+static inline int gf_i_quantum_ok(double q) { return q > 0 && q <= GF_MAX_QUANTUM; }
 /* Body length a block of n particles must have. */
 size_t gf_i_body_len(int encoding, unsigned width, uint32_t n);
 

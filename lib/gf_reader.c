@@ -6,6 +6,13 @@
  * against what the payload can contain before anything is allocated for it.
  * Errors are sticky and carry the file, record index and byte offset.
  *
+ * Memory follows the bytes that exist: a block is inflated into a buffer that
+ * grows with the output really produced, and the arrays of a field's values
+ * are taken once its first block has inflated, so a count that claims more
+ * than the data hold costs nothing; what a count the data do hold needs
+ * (24 bytes per grain per field, gf_reader_want) is named when it cannot be
+ * had.
+ *
  * Seeking uses the index the writer leaves before the end record; when it is
  * missing or does not match the file (a stale index after the file was
  * changed), one is rebuilt by walking record headers, which reads 48 bytes per
@@ -56,10 +63,10 @@ struct gf_reader {
     uint32_t nsub;
     uint32_t sub_crc;       /* CRC of the substrate payload, to compare files */
 
-    unsigned want;
+    unsigned want, check;
     gf_i_buf payload, body;
     double *data[GF_NFIELDS];
-    int64_t *q[2][GF_NFIELDS];
+    int64_t *chain[GF_NFIELDS]; /* quant: the last frame's integers, component-major */
     int has_prev[GF_NFIELDS];
     double prev_quantum[GF_NFIELDS];
     uint32_t n;
@@ -98,6 +105,27 @@ static int set_err(gf_reader *r, int rc, const char *fmt, const char *arg)
     if (fmt) snprintf(r->detail, sizeof r->detail, fmt, arg ? arg : "");
     return rc;
 }
+
+/* Bytes for people: "1.5 GiB", "192 MiB", "3 KiB". */
+static void human(char *buf, size_t len, double bytes)
+{
+    static const char *const unit[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+    int u = 0;
+    while (bytes >= 1024 && u < 4) bytes /= 1024, u++;
+    snprintf(buf, len, u && bytes < 10 ? "%.1f %s" : "%.0f %s", bytes, unit[u]);
+}
+
+/* GF_ENOMEM, the detail saying what needed how much: "WHAT need(s) SIZE". */
+static int nomem(gf_reader *r, const char *what, double bytes)
+{
+    char size[32], d[200];
+    human(size, sizeof size, bytes);
+    snprintf(d, sizeof d, "%s %s", what, size);
+    return set_err(r, GF_ENOMEM, "%s", d);
+}
+
+static const char *const field_values[GF_NFIELDS] = {"positions", "velocities", "angular velocities"};
+static const char *const field_value[GF_NFIELDS] = {"position", "velocity", "angular velocity"};
 
 /* Read exactly n bytes or say why not: GF_OK, GF_ETRUNC (short), GF_ESYS. */
 static int read_exact(gf_reader *r, void *p, size_t n, size_t *got)
@@ -180,7 +208,8 @@ static int read_record(gf_reader *r, uint32_t *type)
     r->payload.len = 0;
     while (r->payload.len < len) {
         size_t chunk = len - r->payload.len > (1u << 22) ? (1u << 22) : (size_t)(len - r->payload.len);
-        if (gf_i_buf_reserve(&r->payload, r->payload.len + chunk)) return set_err(r, GF_ENOMEM, NULL, NULL);
+        if (gf_i_buf_reserve(&r->payload, r->payload.len + chunk))
+            return nomem(r, "reading the record's payload needs", (double)r->payload.len + (double)chunk);
         rc = read_exact(r, r->payload.data + r->payload.len, chunk, &got);
         r->payload.len += got;
         if (rc) return set_err(r, rc, rc == GF_ETRUNC ? "inside a record payload" : NULL, NULL);
@@ -202,22 +231,28 @@ static int parse_scene(gf_reader *r, gf_scene **out)
     size_t len = r->payload.len;
     if (len < 8) return set_err(r, GF_EFORMAT, "scene record too short", NULL);
     uint64_t tlen = gf_i_get64(p);
-    if (tlen > (uint64_t)(len - 8) * GF_MAX_INFLATE_RATIO + 64 || tlen > (1u << 30))
-        return set_err(r, GF_ELIMIT, "scene text length", NULL);
-    char *text = malloc(tlen + 1);
-    if (!text) return set_err(r, GF_ENOMEM, NULL, NULL);
-    int rc = gf_i_inflate(&r->zs, text, tlen, p + 8, len - 8);
+    if (tlen > GF_MAX_SCENE_TEXT) {
+        char d[96];
+        snprintf(d, sizeof d, "scene text length %llu: gframe(5) allows at most %u bytes", (unsigned long long)tlen,
+                 GF_MAX_SCENE_TEXT);
+        return set_err(r, GF_ELIMIT, "%s", d);
+    }
+    if (tlen > (uint64_t)(len - 8) * GF_MAX_INFLATE_RATIO + 64) return set_err(r, GF_ELIMIT, "scene text length", NULL);
+    gf_i_buf text = {0};
+    int rc = gf_i_inflate_buf(&r->zs, &text, tlen, p + 8, len - 8);
+    if (!rc) rc = gf_i_buf_append(&text, "", 1);
     if (rc) {
-        free(text);
+        gf_i_buf_free(&text);
+        if (rc == GF_ENOMEM) return nomem(r, "the scene text needs", (double)tlen);
         return set_err(r, rc, "scene text does not inflate", NULL);
     }
-    text[tlen] = 0;
     gf_scene *s = gf_scene_new();
     int line = 0;
-    rc = s ? gf_scene_from_text(s, text, tlen, &line) : GF_ENOMEM;
-    free(text);
+    rc = s ? gf_scene_from_text(s, (const char *)text.data, tlen, &line) : GF_ENOMEM;
+    gf_i_buf_free(&text);
     if (rc) {
         gf_scene_free(s);
+        if (rc == GF_ENOMEM) return nomem(r, "the scene's parameters need more than", 3.0 * (double)tlen);
         return set_err(r, rc, "scene text", NULL);
     }
     *out = s;
@@ -233,21 +268,25 @@ static int parse_substrate(gf_reader *r, double **xy, uint32_t *n)
     size_t raw = (size_t)cnt * 16;
     if (cnt > GF_MAX_SUBSTRATE || raw > (uint64_t)(len - 8) * GF_MAX_INFLATE_RATIO + 64)
         return set_err(r, GF_ELIMIT, "substrate count", NULL);
-    unsigned char *stage = malloc(raw + 1);
-    double *v = malloc(raw + 1);
-    int rc = stage && v ? GF_OK : GF_ENOMEM;
-    if (!rc) rc = gf_i_inflate(&r->zs, stage, raw, p + 8, len - 8);
-    if (!rc) rc = gf_i_buf_reserve(&r->body, raw);
+    /* inflated first (the buffer grows with the data), then the values */
+    int rc = gf_i_inflate_buf(&r->zs, &r->body, raw, p + 8, len - 8);
+    double *v = rc ? NULL : malloc(raw + 1);
+    if (!rc && !v) rc = GF_ENOMEM;
     if (!rc) {
-        gf_i_unshuffle(r->body.data, stage, (size_t)cnt * 2, 8);
-        for (size_t i = 0; i < (size_t)cnt * 2; i++) {
-            uint64_t u = gf_i_get64(r->body.data + 8 * i);
+        unsigned char *b = (unsigned char *)v;
+        gf_i_unshuffle(b, r->body.data, (size_t)cnt * 2, 8);
+        for (size_t i = 0; i < (size_t)cnt * 2; i++) { /* little-endian bytes to doubles, in place */
+            uint64_t u = gf_i_get64(b + 8 * i);
             memcpy(&v[i], &u, 8);
         }
     }
-    free(stage);
     if (rc) {
         free(v);
+        if (rc == GF_ENOMEM) {
+            char what[96];
+            snprintf(what, sizeof what, "%u scatterers need", cnt);
+            return nomem(r, what, 2.0 * (double)raw);
+        }
         return set_err(r, rc, "substrate", NULL);
     }
     *xy = v;
@@ -377,8 +416,7 @@ void gf_reader_close(gf_reader *r)
     gf_i_zs_end(&r->zs);
     for (int k = 0; k < GF_NFIELDS; k++) {
         free(r->data[k]);
-        free(r->q[0][k]);
-        free(r->q[1][k]);
+        free(r->chain[k]);
     }
     free(r->index);
     free(r);
@@ -387,9 +425,25 @@ void gf_reader_close(gf_reader *r)
 void gf_reader_want(gf_reader *r, unsigned fields)
 {
     fields &= GF_ALL_FIELDS;
-    for (int k = 0; k < GF_NFIELDS; k++)
-        if (!(fields & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
+    /* a chain goes on only where its integers were decoded: a field not
+     * decoded (nor followed, GF_CHECK_BLOCKS) loses it, and one decoded
+     * anew starts at its next key block */
+    for (int k = 0; k < GF_NFIELDS; k++) {
+        unsigned bit = GF_FIELD_BIT(k);
+        if ((!(fields & bit) && !(r->check & GF_CHECK_BLOCKS)) || ((fields & bit) && !(r->want & bit)))
+            r->has_prev[k] = 0;
+    }
     r->want = fields;
+}
+
+void gf_reader_check(gf_reader *r, unsigned checks)
+{
+    if (checks & GF_CHECK_VALUES) checks |= GF_CHECK_BLOCKS;
+    /* chains of fields not decoded were not followed until now */
+    if ((checks & GF_CHECK_BLOCKS) && !(r->check & GF_CHECK_BLOCKS))
+        for (int k = 0; k < GF_NFIELDS; k++)
+            if (!(r->want & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
+    r->check = checks & (GF_CHECK_BLOCKS | GF_CHECK_VALUES);
 }
 
 const gf_scene *gf_reader_scene(const gf_reader *r) { return r->scene; }
@@ -427,6 +481,33 @@ static int skip_frame(gf_reader *r, double time)
     r->stats.skipped_t1 = time;
     for (int k = 0; k < GF_NFIELDS; k++) r->has_prev[k] = 0;
     return GF_SKIP;
+}
+
+/* A block's values decoded into the field's arrays, taken at the field's
+ * first block, once its data have inflated (the grain count is then backed by
+ * bytes that exist), and named by what they need when they cannot be had. */
+static int decode_block(gf_reader *r, unsigned field, unsigned enc, unsigned width, int delta, double quantum,
+                        uint32_t n)
+{
+    size_t m = (size_t)n * 3;
+    char what[128];
+    if (!r->data[field]) {
+        r->data[field] = malloc(m * sizeof(double) + 1);
+        if (!r->data[field]) {
+            snprintf(what, sizeof what, "%u grains' %s need", n, field_values[field]);
+            return nomem(r, what, (double)m * sizeof(double));
+        }
+    }
+    if (enc == GF_ENC_QUANT && !r->chain[field]) {
+        r->chain[field] = malloc(m * sizeof(int64_t) + 1);
+        if (!r->chain[field]) {
+            snprintf(what, sizeof what, "the delta chain of %u grains' %s needs", n, field_values[field]);
+            return nomem(r, what, (double)m * sizeof(int64_t));
+        }
+    }
+    int rc = gf_i_decode((int)enc, quantum, width, delta, r->body.data, r->body.len, n,
+                         enc == GF_ENC_QUANT ? r->chain[field] : NULL, r->data[field]);
+    return rc ? set_err(r, GF_EFORMAT, "block values", NULL) : GF_OK;
 }
 
 /* Decode the frame in r->payload into r->data; fill f. */
@@ -474,36 +555,35 @@ static int parse_frame(gf_reader *r, gf_frame *f)
         r->stats.raw_bytes[field] += m * 8;
         r->stats.encoding[field] = (int)enc;
         r->stats.quantum[field] = quantum;
-        if (r->want & GF_FIELD_BIT(field)) {
+        int wanted = (r->want & GF_FIELD_BIT(field)) != 0;
+        if (wanted || (r->check & GF_CHECK_BLOCKS)) {
             if (delta && (!r->has_prev[field] || r->prev_quantum[field] != quantum)) {
                 if (r->gap) return skip_frame(r, time);
                 return set_err(r, GF_EFORMAT, "delta-coded block without the frame it refers to", NULL);
             }
-            if (gf_i_buf_reserve(&r->body, raw)) return set_err(r, GF_ENOMEM, NULL, NULL);
-            /* allocate the field arrays at the first frame: n is now trusted
-             * (the block sizes matched it and the data inflated) */
-            int rc = gf_i_inflate(&r->zs, r->body.data, raw, p + at, comp);
+            int rc = gf_i_inflate_buf(&r->zs, &r->body, raw, p + at, comp);
+            if (rc == GF_ENOMEM) {
+                char what[128];
+                snprintf(what, sizeof what, "inflating a block of %u grains' %s needs", n, field_values[field]);
+                return nomem(r, what, (double)raw);
+            }
             if (rc) return set_err(r, rc, "block data do not inflate", NULL);
-            if (!r->data[field]) {
-                r->data[field] = malloc(m * sizeof(double) + 1);
-                if (!r->data[field]) return set_err(r, GF_ENOMEM, NULL, NULL);
+            if ((enc == GF_ENC_QUANT && !gf_i_quantum_ok(quantum)) || (enc != GF_ENC_QUANT && delta))
+                return set_err(r, GF_EFORMAT, "block values", NULL);
+            size_t bad;
+            if ((r->check & GF_CHECK_VALUES) && !gf_i_finite((int)enc, r->body.data, n, &bad)) {
+                char d[160];
+                snprintf(d, sizeof d, "frame at t = %.9g s: grain %zu's %s %c is not a finite number", time, bad % n,
+                         field_value[field], "xyz"[bad / n]);
+                return set_err(r, GF_EFORMAT, "%s", d);
             }
-            for (int s = 0; s < 2; s++)
-                    if (!r->q[s][field] && !(r->q[s][field] = malloc(m * sizeof(int64_t) + 1)))
-                        return set_err(r, GF_ENOMEM, NULL, NULL);
-            rc = gf_i_decode((int)enc, quantum, width, delta, r->body.data, raw, n,
-                             delta ? r->q[0][field] : NULL, r->q[1][field], r->data[field]);
-            if (rc) return set_err(r, GF_EFORMAT, "block values", NULL);
-            if (enc == GF_ENC_QUANT) {
-                int64_t *t = r->q[0][field];
-                r->q[0][field] = r->q[1][field];
-                r->q[1][field] = t;
-                r->has_prev[field] = 1;
-                r->prev_quantum[field] = quantum;
-            } else {
-                r->has_prev[field] = 0;
+            if (wanted) {
+                rc = decode_block(r, field, enc, width, delta, quantum, n);
+                if (rc) return rc;
+                f->fields |= GF_FIELD_BIT(field);
             }
-            f->fields |= GF_FIELD_BIT(field);
+            r->has_prev[field] = enc == GF_ENC_QUANT;
+            r->prev_quantum[field] = quantum;
         }
         at += comp;
     }

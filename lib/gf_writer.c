@@ -107,8 +107,7 @@ static int check_opts(const gf_write_opts *o)
 {
     for (int f = 0; f < GF_NFIELDS; f++) {
         if (o->encoding[f] < 0 || o->encoding[f] >= GF_NENCODINGS) return GF_EINVAL;
-        if (o->encoding[f] == GF_ENC_QUANT && (!(o->quantum[f] > 0) || !isfinite(o->quantum[f])))
-            return GF_EINVAL;
+        if (o->encoding[f] == GF_ENC_QUANT && !gf_i_quantum_ok(o->quantum[f])) return GF_EINVAL;
     }
     if (o->key_interval < 1 || o->level < 1 || o->level > 9) return GF_EINVAL;
     return GF_OK;
@@ -140,6 +139,7 @@ int gf_writer_open(gf_writer **wp, int fd, const char *name, const gf_scene *sce
     size_t tlen = 0;
     char *text = rc ? NULL : gf_scene_to_text(scene, &tlen);
     if (!rc && !text) rc = GF_ENOMEM;
+    if (!rc && tlen > GF_MAX_SCENE_TEXT) rc = GF_ELIMIT; /* readers would refuse it */
     if (!rc) {
         unsigned char pre[8];
         gf_i_put64(pre, tlen);
@@ -200,12 +200,14 @@ static int absorb_frame(gf_writer *w, const unsigned char *p, size_t len)
             for (int s = 0; s < 2 && !rc; s++)
                 if (!w->q[s][field] && !(w->q[s][field] = malloc(m * sizeof(int64_t) + 1))) rc = GF_ENOMEM;
             if (!rc && delta && !w->has_prev[field]) rc = GF_EFORMAT;
-            if (!rc) rc = gf_i_buf_reserve(&w->body, raw);
-            if (!rc) rc = gf_i_inflate(&w->zs, w->body.data, raw, p + at, comp);
-            if (!rc)
-                rc = gf_i_decode((int)enc, quantum, width, delta, w->body.data, raw, n,
-                                 delta ? w->q[0][field] : NULL, w->q[1][field], v);
-            if (!rc) delta_advance(w, (int)field, quantum);
+            if (!rc) rc = gf_i_inflate_buf(&w->zs, &w->body, raw, p + at, comp);
+            /* q[0] is the previous frame's integers, delta coding's reference:
+             * decoded in place */
+            if (!rc) rc = gf_i_decode((int)enc, quantum, width, delta, w->body.data, raw, n, w->q[0][field], v);
+            if (!rc) {
+                w->has_prev[field] = 1;
+                w->prev_quantum[field] = quantum;
+            }
         } else {
             w->has_prev[field] = 0;
         }

@@ -32,6 +32,7 @@
 #define GF_MAX_PARTICLES (1u << 26)        /* 67 million grains */
 #define GF_MAX_RECORD ((uint64_t)1 << 32)  /* 4 GiB, a sanity bound */
 #define GF_MAX_SUBSTRATE (1u << 26)
+#define GF_MAX_SCENE_TEXT (1u << 24)       /* 16 MiB of scene text (gframe(5)) */
 
 /* Return codes. */
 enum {
@@ -174,7 +175,8 @@ typedef struct gf_writer gf_writer;
 
 /* Start a stream on fd (not closed by the writer; the caller owns it).  name is
  * used in no message by the library, but kept for gf_writer_name().  Writes the
- * header and the scene record.  GF_OK, or an error with *w set to NULL. */
+ * header and the scene record.  GF_OK, or an error with *w set to NULL
+ * (GF_ELIMIT for a scene whose text is longer than GF_MAX_SCENE_TEXT). */
 int gf_writer_open(gf_writer **w, int fd, const char *name, const gf_scene *scene,
                    const gf_write_opts *opts);
 /* Continue a stream file left by an earlier writer with the same options
@@ -243,8 +245,24 @@ int gf_reader_open_fd(gf_reader **r, int fd, const char *name);
 /* Free; closes descriptors the reader opened. */
 void gf_reader_close(gf_reader *r);
 
-/* Fields to decode; others are skipped without inflating.  Default: all. */
+/* Fields to decode; others are skipped without inflating.  Default: all.
+ * Memory: a reader decoding a field of N grains holds 24 N bytes of its
+ * values, 24 N more for the delta chain of a quant field, and one block's
+ * inflated bytes, taken when the first frame's blocks have inflated (never
+ * on a declared count alone); when it cannot get them it fails GF_ENOMEM,
+ * gf_reader_detail saying what needed how much. */
 void gf_reader_want(gf_reader *r, unsigned fields);
+/* What to check beyond what reading needs (gframe verify, recover), a mask:
+ *  GF_CHECK_BLOCKS every block of every field is inflated and its length
+ *                  checked, and each quant field's delta chain followed,
+ *                  whether the field is decoded (gf_reader_want) or not;
+ *  GF_CHECK_VALUES also, f64 and f32 blocks hold finite values only
+ *                  (gframe(5)): GF_EFORMAT naming the grain otherwise.
+ * Memory: one block's inflated bytes; nothing is decoded for fields not
+ * wanted.  Default 0. */
+#define GF_CHECK_BLOCKS 1u
+#define GF_CHECK_VALUES 2u
+void gf_reader_check(gf_reader *r, unsigned checks);
 /* The scene of the trajectory (of its first file).  Never NULL after a
  * successful open. */
 const gf_scene *gf_reader_scene(const gf_reader *r);

@@ -154,6 +154,54 @@ py_passes "the Python reader agrees" scene scene-many-repeats.gfr r999
 [ "$(cat out.txt)" = 199999 ] || [ -z "$PY" ]
 ok $? "r999 = 199999 in Python too"
 
+# ---- item 8: memory bounded by what the data hold ----------------------------------
+# scene text: gframe(5) allows 2^24 bytes; 2^30 came from a 2.26 MB file
+toolong='record 0 at byte 16: size beyond sane bounds \(scene text length 16777217: gframe\(5\) allows at most 16777216 bytes\)'
+refuses "gframe verify: a scene text of 2^24 + 1 bytes" "^gframe verify: scene-over-limit.gfr: $toolong" \
+    "$G" verify scene-over-limit.gfr
+refuses "msd: the same" "^msd: scene-over-limit.gfr: $toolong" "$BIN/msd" scene-over-limit.gfr
+py_refuses "the same" "scene-over-limit.gfr: $toolong" iter scene-over-limit.gfr
+gib='record 0 at byte 16: size beyond sane bounds \(scene text length 1073741824: gframe\(5\) allows at most 16777216 bytes\)'
+for cmd in "gframe verify" "gframe dump" "gframe info"; do
+    # shellcheck disable=SC2086
+    refuses "$cmd: a 2.26 MB file's 1 GiB scene text is refused, not held" "^$cmd: scene-1gib.gfr: $gib" $BIN/$cmd scene-1gib.gfr
+done
+refuses "vdf: the same" "^vdf: scene-1gib.gfr: $gib" "$BIN/vdf" scene-1gib.gfr
+refuses "rdf: the same" "^rdf: scene-1gib.gfr: $gib" "$BIN/rdf" scene-1gib.gfr
+py_refuses "the same" "scene-1gib.gfr: $gib" iter scene-1gib.gfr
+
+# 2^26 grains at rest in 392 KB (within gframe(5)'s bounds): checking needs
+# one block's inflated bytes (192 MiB), decoding 24 bytes per grain and field
+# and as much again for a quant delta chain; a reader that cannot have them
+# says what needs how much
+passes "gframe verify checks 2^26 grains in 392 KB within 512 MB (it held 4.8 GB)" "$G" verify grains-2e26.gfr
+passes "gframe info reads it" "$G" info grains-2e26.gfr
+nomem="record 1 at byte 176: out of memory \(67108864 grains' positions need 1.5 GiB\)"
+refuses "gframe dump: says what it would need" "^gframe dump: grains-2e26.gfr: $nomem" "$G" dump --fields pos grains-2e26.gfr
+refuses "msd: the same" "^msd: grains-2e26.gfr: $nomem" "$BIN/msd" grains-2e26.gfr
+refuses "rdf: the same" "^rdf: grains-2e26.gfr: $nomem" "$BIN/rdf" grains-2e26.gfr
+py_refuses "stack('pos'): says what it would need" \
+    "grains-2e26.gfr: record 1 at byte 176: out of memory \(decoding 67108864 grains' positions needs about 3.0 GiB\)" \
+    stack grains-2e26.gfr pos
+# ---- item 9: recover under a memory limit ------------------------------------------
+# an intact input that cannot be read in the memory given: an error exit and
+# no output, never an empty "recovered" stream and exit 0
+rm -f rec.gfr
+run 153600 60 "$G" recover -o rec.gfr grains-2e26.gfr
+if [ -n "$SANITIZED" ]; then
+    skip "recover under 150 MB: sanitized build"
+else
+    check_refusal "gframe recover: out of memory is an error exit, said once" \
+        "^gframe recover: grains-2e26.gfr: record 1 at byte 176: out of memory \(inflating a block of 67108864 grains' positions needs 192 MiB\)"
+    [ ! -e rec.gfr ]
+    ok $? "... and no output is left"
+fi
+passes "gframe recover of the same with memory enough: a copy" "$G" recover -o rec.gfr grains-2e26.gfr
+passes "... which verifies" "$G" verify rec.gfr
+passes "gframe recover of the valid stream" "$G" recover -o recv.gfr valid.gfr
+"$G" dump recv.gfr 2>/dev/null | grep -v '^#' >recv.txt && "$G" dump valid.gfr | grep -v '^#' | cmp -s - recv.txt
+ok $? "... copies every frame"
+
 # ---- item 13: non-finite and absurd values ---------------------------------------
 nan="record 4 at byte 841: frame at t = 0.02 s \(step 2000\): grain 1's position is not finite \(nan, 1.0858000000000001, 0.22\)"
 for cmd in msd rdf "gframe xyz" "gframe cat -o nan.gfr"; do
@@ -162,6 +210,9 @@ for cmd in msd rdf "gframe xyz" "gframe cat -o nan.gfr"; do
 done
 [ ! -e nan.gfr ]
 ok $? "gframe cat leaves no output"
+refuses "gframe verify reports it" \
+    "^gframe verify: nan-pos.gfr: record 4 at byte 841: malformed record \(frame at t = 0.02 s: grain 1's position x is not a finite number\)" \
+    "$G" verify nan-pos.gfr
 passes "gframe dump prints it as stored" "$G" dump nan-pos.gfr
 grep -q '^0.02 1 nan ' out.txt
 ok $? "... as nan"
@@ -173,6 +224,7 @@ inf="record 5 at byte 974: frame at t = 0.03 s \(step 3000\): grain 2's velocity
 refuses "vdf: an infinite velocity" "^vdf: inf-vel.gfr: $inf" "$BIN/vdf" --blocks 2 inf-vel.gfr
 refuses "msd --vacf: the same" "^msd: inf-vel.gfr: $inf" "$BIN/msd" --vacf inf-vel.gfr
 refuses "gframe xyz: the same" "^gframe xyz: inf-vel.gfr: $inf" "$G" xyz inf-vel.gfr
+refuses "gframe verify reports it" "grain 2's velocity y is not a finite number" "$G" verify inf-vel.gfr
 py_refuses "stack('vel') refuses it" "inf-vel.gfr: $inf" stack inf-vel.gfr vel
 far="record 4 at byte 841: frame at t = 0.02 s \(step 2000\): grain 1 is at x = 1.0000000000000001e\+300 cm, beyond the \+-1e\+07 cm any unwrapped trajectory stays within"
 for cmd in msd rdf "gframe xyz"; do
@@ -185,4 +237,8 @@ refuses "gframe cat --encoding quant: too large for the quantum, named" \
     "^gframe cat: far-pos.gfr: record 4 at byte 841: frame at t = 0.02 s \(step 2000\): a value too large for the quant encoding's quantum" \
     "$G" cat --encoding quant -o farq.gfr far-pos.gfr
 py_refuses "stack('pos') refuses it" "far-pos.gfr: $far" stack far-pos.gfr pos
+refuses "gframe verify: a quantum of 2^1000 (Q q overflows)" \
+    "^gframe verify: huge-quantum.gfr: record 2 at byte 297: malformed record \(block values\)" "$G" verify huge-quantum.gfr
+py_refuses "the same" "huge-quantum.gfr: record 2 at byte 297: malformed record \(block values\)" iter huge-quantum.gfr
+
 finish

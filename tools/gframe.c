@@ -210,6 +210,13 @@ static int run_verify(gt_opts *o, int argc, char **argv)
     int rc = gf_reader_open(&r, paths, np);
     uint64_t frames = 0;
     gf_frame f;
+    if (!rc) {
+        /* every block inflated and checked, its values finite; nothing
+         * decoded, so memory stays that of one block whatever the grain
+         * count (gframe(5), MEMORY) */
+        gf_reader_want(r, 0);
+        gf_reader_check(r, GF_CHECK_BLOCKS | GF_CHECK_VALUES);
+    }
     while (!rc && (rc = gf_reader_next_frame(r, &f)) == GF_OK) frames++;
     if (rc != GF_END) {
         if (!quiet) {
@@ -708,6 +715,12 @@ static void report_lost(const char *name, const kept_frame *before, const kept_f
         gt_warn("%s: frames lost: all of them", name);
 }
 
+/* The errors gf_reader_resync skips: damage in the bytes, not a failure to read them. */
+static int damage(int rc)
+{
+    return rc == GF_ECRC || rc == GF_ETRUNC || rc == GF_EFORMAT || rc == GF_ELIMIT || rc == GF_EZLIB;
+}
+
 static int run_recover(gt_opts *o, int argc, char **argv)
 {
     if (o->nargs != 1) gt_usage("recover reads exactly one stream file");
@@ -720,6 +733,11 @@ static int run_recover(gt_opts *o, int argc, char **argv)
         gt_warn_reader(r, rc);
         gt_die("%s: nothing to recover: the damage is in the stream's header, scene or substrate", name);
     }
+    /* records are copied as they are: every block is inflated and its delta
+     * chain followed, to know the frames that cannot be decoded after a
+     * loss, but no value is decoded */
+    gf_reader_want(r, 0);
+    gf_reader_check(r, GF_CHECK_BLOCKS);
     gf_write_opts wo;
     gf_write_opts_default(&wo);
     gt_output out;
@@ -757,14 +775,22 @@ static int run_recover(gt_opts *o, int argc, char **argv)
             continue;
         }
         if (rc == GF_END) break;
+        /* a failure to read (memory, the system) is no damage to skip:
+         * nothing is left behind as if it were the good part */
+        if (!damage(rc)) {
+            gf_writer_abandon(w);
+            gt_output_abort(&out);
+            gt_die_reader(r, rc);
+        }
         /* damage: say where, skip to the next intact record */
         damaged = 1;
         gt_warn_reader(r, rc);
         uint64_t from = 0, to = 0;
         int src = gf_reader_resync(r, &from, &to);
         if (src != GF_OK && src != GF_END) {
-            gt_warn_reader(r, src);
-            break;
+            gf_writer_abandon(w);
+            gt_output_abort(&out);
+            gt_die_reader(r, src);
         }
         if (to > from)
             gt_warn("%s: lost bytes %llu to %llu (%llu bytes)%s", name, (unsigned long long)from,

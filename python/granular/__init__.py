@@ -88,6 +88,14 @@ Damage
     end in damage (its length is not known); frames before it can still be
     indexed.  Files that cannot be opened raise OSError.
 
+Memory
+    Decoding a field of N grains takes about 24 N bytes for the values and
+    as much again for a quant field's integers (gframe(5), MEMORY); a
+    stream that needs more than can be had raises MemoryError saying so
+    in the same form, 'FILE: record R at byte B: out of memory (decoding
+    67108864 grains' positions needs about 3.0 GiB)'.  The scene text is
+    at most 2^24 bytes, and parsed in time linear in its keys.
+
 MDAnalysis
     to_mdanalysis(trajectory, wrap=False, t_from=None, t_to=None, every=1,
                   velocities=True)

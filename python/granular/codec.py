@@ -35,13 +35,21 @@ class Block:
         self.delta, self.quantum, self.body = delta, quantum, body
 
 
+_PIECE = 1 << 20  # values per step of _unzigzag: its scratch stays small
+
+
 def _unzigzag(u):
     """Unsigned zigzag codes (a uint64 array, overwritten) to the signed
     integers they stand for, as an int64 view of the same memory."""
-    sign = np.bitwise_and(u, np.uint64(1))
-    np.negative(sign, out=sign)  # 0 or all ones
-    np.right_shift(u, np.uint64(1), out=u)
-    np.bitwise_xor(u, sign, out=u)
+    flat = u.reshape(-1)
+    sign = np.empty(min(len(flat), _PIECE), np.uint64)
+    for a in range(0, len(flat), _PIECE):
+        part = flat[a:a + _PIECE]
+        s = sign[:len(part)]
+        np.bitwise_and(part, np.uint64(1), out=s)
+        np.negative(s, out=s)  # 0 or all ones
+        np.right_shift(part, np.uint64(1), out=part)
+        np.bitwise_xor(part, s, out=part)
     return u.view(np.int64)
 
 
@@ -62,7 +70,7 @@ def decode_blocks(blocks, n, carry):
     # they are values: each byte plane is then one contiguous sweep
     ints = None
     for (encoding, w), rows in groups.items():
-        data = b"".join([blocks[r].body for r in rows])
+        data = blocks[rows[0]].body if len(rows) == 1 else b"".join([blocks[r].body for r in rows])
         planes = np.frombuffer(data, np.uint8).reshape(len(rows), w, 3, n)
         if encoding == QUANT:
             u = planes[:, 0].astype(np.uint64)
@@ -84,7 +92,9 @@ def decode_blocks(blocks, n, carry):
     # which one cumulative sum over all rows gives, less the sum before the
     # chain.  Chains are taken from the last, so each subtracts a sum that
     # is not changed yet.
-    q = np.cumsum(ints, axis=0, out=ints)
+    q = ints
+    for row in range(1, F):  # a running sum in place (np.cumsum into its own input copies it first)
+        q[row] += q[row - 1]
     starts = [row for row, b in enumerate(blocks) if not b.delta]
     ends = starts[1:] + [F]
     for a, b in reversed(list(zip(starts, ends))):
@@ -94,12 +104,17 @@ def decode_blocks(blocks, n, carry):
         q[:starts[0] if starts else F] += carry  # the chain begun before these blocks
     quant = [row for row, b in enumerate(blocks) if b.encoding == QUANT]
     quanta = {blocks[r].quantum for r in quant}
+    # (double) Q, then times q, as in C: in place, no array as large again
     if len(quant) == F and len(quanta) == 1:
-        values[...] = (q * quanta.pop()).transpose(0, 2, 1)  # (double) Q times q, as in C
+        values[...] = q.transpose(0, 2, 1)
+        values *= quanta.pop()
     else:
         scale = np.array([blocks[r].quantum for r in quant])[:, None, None]
-        values[quant] = (q[quant] * scale).transpose(0, 2, 1)
-    return values, (q[-1].copy() if blocks[-1].encoding == QUANT else None)
+        values[quant] = q[quant].transpose(0, 2, 1) * scale
+    # the last block's integers carry the chain on: a view when they are all
+    # there is (no copy as large again), else a copy (not to keep the rest)
+    carry = None if blocks[-1].encoding != QUANT else q[-1] if F == 1 else q[-1].copy()
+    return values, carry
 
 
 def decode_substrate(raw, count):

@@ -41,6 +41,23 @@ class FormatError(ValueError):
         super().__init__(message)
 
 
+def human(nbytes):
+    """Bytes for people, as the C reader prints them: '1.5 GiB', '192 MiB'."""
+    units = ("bytes", "KiB", "MiB", "GiB", "TiB")
+    u, v = 0, float(nbytes)
+    while v >= 1024 and u < 4:
+        v /= 1024
+        u += 1
+    return ("%.1f %s" if u and v < 10 else "%.0f %s") % (v, units[u])
+
+
+def out_of_memory(where, what, nbytes):
+    """The MemoryError of a reader that cannot get what a stream needs, in
+    the C tools' form: 'FILE: record R at byte B: out of memory (WHAT SIZE)'."""
+    file, record, offset = where or ("?", 0, 0)
+    return MemoryError("%s: record %d at byte %d: out of memory (%s %s)" % (file, record, offset, what, human(nbytes)))
+
+
 class Damage(Exception):
     """Raised inside the package where the file and record are not known;
     the file reader turns it into a FormatError that names them."""

@@ -11,9 +11,9 @@ order, so that both readers name the same fault.
 import numpy as np
 
 from .codec import Block, decode_blocks
-from .errors import Damage
+from .errors import Damage, out_of_memory
 from .layout import (BLOCK_DELTA, BLOCK_HEADER, BLOCK_HEADER_LEN, F32, F64, FIELDS, FRAME_PREFIX,
-                     FRAME_PREFIX_LEN, MAX_GRAINS, QUANT, inflatable, inflate)
+                     FRAME_PREFIX_LEN, MAX_GRAINS, MAX_QUANTUM, QUANT, inflatable, inflate)
 
 FIELD_VALUES = ("positions", "velocities", "angular velocities")
 
@@ -199,7 +199,10 @@ class FrameDecoder:
             body = inflate(data, raw)
         except Damage as d:
             raise Damage(d.kind, "block data do not inflate") from None
-        if enc == QUANT and not 0 < quantum < float("inf") or enc != QUANT and delta:
+        except MemoryError:
+            raise out_of_memory(frame.where, "inflating a block of %d grains' %s needs" % (frame.n, FIELD_VALUES[field]),
+                                raw) from None
+        if enc == QUANT and not 0 < quantum <= MAX_QUANTUM or enc != QUANT and delta:
             raise Damage("format", "block values")
         return Block(frame, enc, width, delta, quantum, body)
 
@@ -208,7 +211,13 @@ class FrameDecoder:
         for field, blocks in enumerate(self.pending):
             if not blocks:
                 continue
-            values, self.carry[field] = decode_blocks(blocks, self.n, self.carry[field])
+            try:
+                values, self.carry[field] = decode_blocks(blocks, self.n, self.carry[field])
+            except MemoryError:
+                # the values, and as much again for quant integers
+                need = 24 * self.n * len(blocks) * (2 if any(b.encoding == QUANT for b in blocks) else 1)
+                raise out_of_memory(blocks[0].frame.where, "decoding %d grains' %s needs about"
+                                    % (self.n, FIELD_VALUES[field]), need) from None
             name = FIELDS[field]
             for block, v in zip(blocks, values):
                 setattr(block.frame, name, v)

@@ -50,7 +50,9 @@ MAX_GRAINS = 1 << 26
 MAX_SUBSTRATE = 1 << 26
 MAX_RECORD = 1 << 32
 MAX_INFLATE_RATIO = 1040  # deflate cannot expand more than about 1032:1
-MAX_SCENE_TEXT = 1 << 30
+MAX_SCENE_TEXT = 1 << 24  # bytes of scene text
+MAX_QUANTUM = 2.0 ** 960  # so that every Q q is finite (|Q| <= 2^63)
+FRAME_RECORD_MIN = RECORD_HEADER_LEN + FRAME_PREFIX_LEN  # the least bytes of a frame record
 READ_CHUNK = 1 << 22      # payloads are read in pieces of at most this
 
 

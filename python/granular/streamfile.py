@@ -325,7 +325,9 @@ def _parse_scene(payload):
     if len(payload) < 8:
         raise Damage("format", "scene record too short")
     (length,) = struct.unpack_from("<Q", payload)
-    if not inflatable(length, len(payload) - 8) or length > MAX_SCENE_TEXT:
+    if length > MAX_SCENE_TEXT:
+        raise Damage("limit", "scene text length %d: gframe(5) allows at most %d bytes" % (length, MAX_SCENE_TEXT))
+    if not inflatable(length, len(payload) - 8):
         raise Damage("limit", "scene text length")
     try:
         text = inflate(payload[8:], length)
