@@ -49,6 +49,8 @@ struct gf_reader {
     uint64_t rec_offset;    /* start of the record being read */
     uint64_t rec_record;
     uint64_t file_frames, file_checkpoints;
+    int index_seen;         /* this file's index record was read ... */
+    uint64_t index_offset;  /* ... at this offset */
     uint32_t stream_crc;    /* CRC32 of every byte of this file read so far */
     int crc_valid;          /* cleared by a seek: we skipped bytes */
     int file_ended;
@@ -72,6 +74,7 @@ struct gf_reader {
     uint32_t n;
     int have_n;
     double last_time;
+    uint64_t last_step;
     int have_time;
     double file_first_time; /* first frame time of the current file */
     double prev_file_last_time;
@@ -144,6 +147,8 @@ static int open_file(gf_reader *r, size_t i)
     r->name = r->paths[i];
     r->offset = r->record = r->rec_offset = r->rec_record = 0;
     r->file_frames = r->file_checkpoints = 0;
+    r->index_seen = 0;
+    r->index_offset = 0;
     r->file_ended = 0;
     r->stream_crc = 0;
     r->crc_valid = 1;
@@ -530,6 +535,8 @@ static int parse_frame(gf_reader *r, gf_frame *f)
     }
     if (r->file_frames == 0 && r->prev_file_has_time && !(time > r->prev_file_last_time))
         return set_err(r, GF_ESEQUENCE, "its first frame is not later than the previous file's last", NULL);
+    if (r->have_time && r->file_frames > 0 && time == r->last_time && step == r->last_step)
+        return set_err(r, GF_EFORMAT, "a duplicate frame: the time and step of the frame before it", NULL);
     size_t at = GF_FRAME_PREFIX_LEN;
     unsigned seen = 0;
     size_t m = (size_t)n * 3;
@@ -594,6 +601,7 @@ static int parse_frame(gf_reader *r, gf_frame *f)
     r->have_n = 1;
     if (r->file_frames == 0) r->file_first_time = time;
     r->last_time = time;
+    r->last_step = step;
     r->have_time = 1;
     r->file_frames++;
     r->stats.frames++;
@@ -609,13 +617,23 @@ static int parse_end(gf_reader *r)
     if (r->payload.len != GF_END_PAYLOAD_LEN) return set_err(r, GF_EFORMAT, "end record size", NULL);
     const unsigned char *e = r->payload.data;
     uint64_t records = gf_i_get64(e), frames = gf_i_get64(e + 8), ckpts = gf_i_get64(e + 16);
-    uint64_t bytes = gf_i_get64(e + 32);
+    uint64_t ioff = gf_i_get64(e + 24), bytes = gf_i_get64(e + 32);
     uint32_t crc = gf_i_get32(e + 40);
     r->stats.end_frames = frames;
     /* our record counter already counts the end record itself */
     if (r->crc_valid && (records != r->record - 1 || frames != r->file_frames ||
                          ckpts != r->file_checkpoints || bytes != r->rec_offset))
         return set_err(r, GF_EFORMAT, "end record counts do not match the stream", NULL);
+    if (r->crc_valid && ioff != (r->index_seen ? r->index_offset : 0)) {
+        char d[160];
+        if (r->index_seen)
+            snprintf(d, sizeof d, "the end record puts the index at byte %llu, it is at byte %llu",
+                     (unsigned long long)ioff, (unsigned long long)r->index_offset);
+        else
+            snprintf(d, sizeof d, "the end record puts an index at byte %llu, the stream has none",
+                     (unsigned long long)ioff);
+        return set_err(r, GF_EFORMAT, "%s", d);
+    }
     (void)crc; /* compared by next_record, which knows the CRC before this record */
     r->file_ended = 1;
     r->stats.has_end = 1;
@@ -650,9 +668,18 @@ static int next_record(gf_reader *r, uint32_t *type, int follow_files)
         }
         if (rc) return rc;
         r->stats.records++;
+        /* gframe(5): frames and checkpoints, then at most one index, then the end */
+        if (r->index_seen && (*type == GF_REC_FRAME || *type == GF_REC_CHECKPOINT || *type == GF_REC_INDEX))
+            return set_err(r, GF_EFORMAT,
+                           *type == GF_REC_FRAME        ? "a frame record after the index record"
+                           : *type == GF_REC_CHECKPOINT ? "a checkpoint record after the index record"
+                                                        : "a second index record", NULL);
         switch (*type) {
         case GF_REC_FRAME:
+            return GF_OK;
         case GF_REC_INDEX:
+            r->index_seen = 1;
+            r->index_offset = r->rec_offset;
             return GF_OK;
         case GF_REC_CHECKPOINT:
             r->file_checkpoints++;
@@ -837,6 +864,7 @@ int gf_reader_resync(gf_reader *r, uint64_t *from, uint64_t *to)
     r->held = 0;
     r->pending = 0;
     r->crc_valid = 0; /* bytes were skipped: the end record's checksum cannot be checked */
+    r->index_seen = 0; /* nor the records' order across the damage */
     r->gap = 1;
     for (int k = 0; k < GF_NFIELDS; k++) r->has_prev[k] = 0;
     r->stats.resyncs++;
@@ -1051,6 +1079,7 @@ int gf_reader_seek_time(gf_reader *r, double t)
             r->crc_valid = 0;
             r->file_frames = k; /* frames before this one in the file */
             r->have_time = 0;
+            r->index_seen = 0;
             for (int f2 = 0; f2 < GF_NFIELDS; f2++) r->has_prev[f2] = 0;
         }
         gf_frame f;

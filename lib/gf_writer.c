@@ -28,6 +28,7 @@ struct gf_writer {
     uint32_t n;           /* particle count, from the first frame */
     int have_n;
     double last_time;
+    uint64_t last_step;
     int64_t *q[2][GF_NFIELDS]; /* quantised values of the previous frame / this one */
     int has_prev[GF_NFIELDS];
     double prev_quantum[GF_NFIELDS];
@@ -286,6 +287,7 @@ int gf_writer_resume(gf_writer **wp, int fd, const char *name, const gf_write_op
             rc = gf_i_buf_append(&w->index, e, sizeof e);
             w->frames++;
             w->last_time = gf_i_getf64(p);
+            w->last_step = gf_i_get64(p + 8);
             w->n = gf_i_get32(p + 16);
             w->have_n = 1;
         } else if (type == GF_REC_CHECKPOINT) {
@@ -363,6 +365,7 @@ int gf_writer_put_frame(gf_writer *w, const gf_frame *f)
     if (!isfinite(f->time)) return GF_EINVAL;
     if (w->have_n && f->n != w->n) return GF_EINVAL;
     if (w->frames && f->time < w->last_time) return GF_EINVAL;
+    if (w->frames && f->time == w->last_time && f->step == w->last_step) return GF_EINVAL; /* a duplicate */
     for (int k = 0; k < GF_NFIELDS; k++)
         if ((f->fields & GF_FIELD_BIT(k)) && !f->data[k]) return GF_EINVAL;
     if (!w->have_n) {
@@ -449,6 +452,7 @@ int gf_writer_put_frame(gf_writer *w, const gf_frame *f)
     }
     w->frames++;
     w->last_time = f->time;
+    w->last_step = f->step;
     w->since_key = key ? 1 : w->since_key + 1;
     w->force_key = 0;
     return GF_OK;
@@ -521,6 +525,7 @@ int gf_writer_put_raw(gf_writer *w, uint32_t type, const void *payload, uint64_t
         if (!rc) {
             w->frames++;
             w->last_time = gf_i_getf64(p);
+            w->last_step = gf_i_get64(p + 8);
             /* our own next frame must not delta against frames we did not encode */
             w->force_key = 1;
         }

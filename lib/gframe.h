@@ -192,7 +192,8 @@ int gf_writer_resume(gf_writer **w, int fd, const char *name, const gf_write_opt
  * losslessly.  At most one, before the first frame. */
 int gf_writer_put_substrate(gf_writer *w, uint32_t n, const double *xy);
 /* Frame record with the fields f->fields (others are not stored).  Particle
- * count must match the first frame's.  Time must not decrease.
+ * count must match the first frame's.  Time must not decrease, and a frame
+ * must not repeat the previous one's time and step (a duplicate): GF_EINVAL.
  * GF_ERANGE, the stream unchanged, for a value the field's encoding cannot
  * hold: one that is not finite (gframe(5): values are finite numbers), beyond
  * the float range for f32, too large for the quantum for quant. */

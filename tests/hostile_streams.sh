@@ -241,4 +241,15 @@ refuses "gframe verify: a quantum of 2^1000 (Q q overflows)" \
     "^gframe verify: huge-quantum.gfr: record 2 at byte 297: malformed record \(block values\)" "$G" verify huge-quantum.gfr
 py_refuses "the same" "huge-quantum.gfr: record 2 at byte 297: malformed record \(block values\)" iter huge-quantum.gfr
 
+# ---- item 16: the order gframe(5) prescribes ---------------------------------------
+order() { # STREAM PATTERN: gframe verify, gframe dump and the Python reader refuse it
+    refuses "gframe verify: $1" "^gframe verify: $1.gfr: $2" "$G" verify "$1.gfr"
+    refuses "gframe dump: $1" "^gframe dump: $1.gfr: $2" "$G" dump "$1.gfr"
+    py_refuses "$1" "$1.gfr: $2" iter "$1.gfr"
+}
+order frame-after-index "record 15 at byte 3362: malformed record \(a frame record after the index record\)"
+order end-index-past "record 16 at byte 3617: malformed record \(the end record puts the index at byte 13617, it is at byte 3398\)"
+order end-index-not-index "record 16 at byte 3617: malformed record \(the end record puts the index at byte 221, it is at byte 3398\)"
+order duplicate-frame "record 7 at byte 1507: malformed record \(a duplicate frame: the time and step of the frame before it\)"
+
 finish

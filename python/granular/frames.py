@@ -111,6 +111,7 @@ class FrameDecoder:
         self.carry = [None, None, None]    # per field: integers of the last block decoded, if quant
         self.n = None                      # grains, from the first frame read
         self.last_time = None              # time of the last frame read
+        self.last_step = None              # ... and its step
         self.prev_file_last_time = None    # last frame time of the files before this one
 
     def break_chains(self):
@@ -152,6 +153,8 @@ class FrameDecoder:
             raise Damage("format", "frame time goes back")
         if file_frames == 0 and self.prev_file_last_time is not None and not time > self.prev_file_last_time:
             raise Damage("sequence", "its first frame is not later than the previous file's last")
+        if self.last_time is not None and file_frames > 0 and time == self.last_time and step == self.last_step:
+            raise Damage("format", "a duplicate frame: the time and step of the frame before it")
         frame = Frame(time, step, n, where=where)
         blocks = []
         seen = set()
@@ -187,7 +190,7 @@ class FrameDecoder:
             if field not in seen:
                 self.quantum[field] = None  # a frame without a field breaks its chain
         self.n = n
-        self.last_time = time
+        self.last_time, self.last_step = time, step
         return frame
 
     def _block(self, frame, field, enc, width, delta, quantum, data, raw):

@@ -50,6 +50,7 @@ class StreamFile:
             self.rec_offset = self.rec_record = 0  # those of the record being read
             self.crc, self.crc_valid = 0, True     # CRC of every byte so far; cleared by a seek
             self.frames = self.checkpoints = 0     # read so far in this file
+            self.index_offset = None               # where this file's index record was read, once it was
             self.ended = False
             self.held = None                       # a record read ahead at open, not yet handled
             self.index = None                      # frame index entries (INDEX_DTYPE), once needed
@@ -162,7 +163,15 @@ class StreamFile:
                 else:
                     crc_before = self.crc
                     rtype, payload = self._read_record()
-                if rtype in (FRAME, INDEX):
+                # gframe(5): frames and checkpoints, then at most one index, then the end
+                if self.index_offset is not None and rtype in (FRAME, CHECKPOINT, INDEX):
+                    raise Damage("format", {FRAME: "a frame record after the index record",
+                                            CHECKPOINT: "a checkpoint record after the index record",
+                                            INDEX: "a second index record"}[rtype])
+                if rtype == FRAME:
+                    return rtype, payload
+                if rtype == INDEX:
+                    self.index_offset = self.rec_offset
                     return rtype, payload
                 if rtype == CHECKPOINT:
                     self.checkpoints += 1
@@ -182,11 +191,16 @@ class StreamFile:
     def _check_end(self, payload, crc_before):
         if len(payload) != END_PAYLOAD_LEN:
             raise Damage("format", "end record size")
-        records, frames, checkpoints, _index_offset, nbytes, crc, _zero = END_PAYLOAD.unpack(payload)
+        records, frames, checkpoints, index_offset, nbytes, crc, _zero = END_PAYLOAD.unpack(payload)
         # our record count already counts the end record itself
         if self.crc_valid and (records != self.record - 1 or frames != self.frames or
                                checkpoints != self.checkpoints or nbytes != self.rec_offset):
             raise Damage("format", "end record counts do not match the stream")
+        if self.crc_valid and index_offset != (self.index_offset or 0):
+            if self.index_offset is not None:
+                raise Damage("format", "the end record puts the index at byte %d, it is at byte %d"
+                             % (index_offset, self.index_offset))
+            raise Damage("format", "the end record puts an index at byte %d, the stream has none" % index_offset)
         if crc_before is not None and self.crc_valid and crc != crc_before:
             raise Damage("crc", "stream checksum in the end record does not match")
         if self.fp.read(1):
@@ -318,6 +332,7 @@ class StreamFile:
         self.offset, self.record = int(entry["offset"]), int(entry["record"])
         self.crc_valid = False
         self.frames = frames_before
+        self.index_offset = None
         self.ended = False
 
 
