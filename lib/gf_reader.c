@@ -15,8 +15,11 @@
  *
  * Seeking uses the index the writer leaves before the end record; when it is
  * missing or does not match the file (a stale index after the file was
- * changed), one is rebuilt by walking record headers, which reads 48 bytes per
- * record instead of inflating anything.
+ * changed, or one that is not what it claims: entries out of order, past
+ * the index, more than the file can hold), one is rebuilt by walking record
+ * headers, which reads 48 bytes per record instead of inflating anything.
+ * The entries a seek relies on are checked against the records they name,
+ * and so are those it reads on through.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -50,7 +53,10 @@ struct gf_reader {
     uint64_t rec_record;
     uint64_t file_frames, file_checkpoints;
     int index_seen;         /* this file's index record was read ... */
-    uint64_t index_offset;  /* ... at this offset */
+    uint64_t index_offset;  /* ... at this offset, as this record */
+    uint64_t index_record;
+    gf_i_buf entries;       /* GF_CHECK_INDEX: an index entry per frame of this file */
+    gf_i_buf index_payload; /* ... and the index record's payload, compared at the end record */
     uint32_t stream_crc;    /* CRC32 of every byte of this file read so far */
     int crc_valid;          /* cleared by a seek: we skipped bytes */
     int file_ended;
@@ -149,6 +155,7 @@ static int open_file(gf_reader *r, size_t i)
     r->file_frames = r->file_checkpoints = 0;
     r->index_seen = 0;
     r->index_offset = 0;
+    r->entries.len = 0;
     r->file_ended = 0;
     r->stream_crc = 0;
     r->crc_valid = 1;
@@ -418,6 +425,8 @@ void gf_reader_close(gf_reader *r)
     gf_i_buf_free(&r->payload);
     gf_i_buf_free(&r->body);
     gf_i_buf_free(&r->ckpt);
+    gf_i_buf_free(&r->entries);
+    gf_i_buf_free(&r->index_payload);
     gf_i_zs_end(&r->zs);
     for (int k = 0; k < GF_NFIELDS; k++) {
         free(r->data[k]);
@@ -448,7 +457,7 @@ void gf_reader_check(gf_reader *r, unsigned checks)
     if ((checks & GF_CHECK_BLOCKS) && !(r->check & GF_CHECK_BLOCKS))
         for (int k = 0; k < GF_NFIELDS; k++)
             if (!(r->want & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
-    r->check = checks & (GF_CHECK_BLOCKS | GF_CHECK_VALUES);
+    r->check = checks & (GF_CHECK_BLOCKS | GF_CHECK_VALUES | GF_CHECK_INDEX);
 }
 
 const gf_scene *gf_reader_scene(const gf_reader *r) { return r->scene; }
@@ -597,6 +606,16 @@ static int parse_frame(gf_reader *r, gf_frame *f)
     if (at != len) return set_err(r, GF_EFORMAT, "trailing bytes in a frame record", NULL);
     for (int k = 0; k < GF_NFIELDS; k++)
         if (!(seen & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
+    if ((r->check & GF_CHECK_INDEX) && r->crc_valid) {
+        /* the index entry this frame must have (gframe(5), INDX) */
+        unsigned char e[GF_INDEX_ENTRY_LEN];
+        gf_i_put64(e, r->rec_offset);
+        memcpy(e + 8, p, 16); /* time and step, as stored */
+        gf_i_put32(e + 24, gf_i_get16(p + 22) & GF_FRAME_KEY);
+        gf_i_put32(e + 28, (uint32_t)r->rec_record);
+        if (gf_i_buf_append(&r->entries, e, sizeof e))
+            return nomem(r, "checking the index needs", (double)r->entries.len + sizeof e);
+    }
     r->n = n;
     r->have_n = 1;
     if (r->file_frames == 0) r->file_first_time = time;
@@ -609,6 +628,41 @@ static int parse_frame(gf_reader *r, gf_frame *f)
     f->step = step;
     f->n = n;
     for (int k = 0; k < GF_NFIELDS; k++) f->data[k] = (f->fields & GF_FIELD_BIT(k)) ? r->data[k] : NULL;
+    return GF_OK;
+}
+
+/* GF_CHECK_INDEX, at the end record: the index record's payload (kept in
+ * r->index_payload) lists exactly the frames read (r->entries).  Errors name
+ * the index record. */
+static int check_index_record(gf_reader *r)
+{
+    const unsigned char *p = r->index_payload.data;
+    size_t len = r->index_payload.len;
+    r->rec_offset = r->index_offset;
+    r->rec_record = r->index_record;
+    if (len < 16) return set_err(r, GF_EFORMAT, "index record too short", NULL);
+    uint64_t cnt = gf_i_get64(p), raw = gf_i_get64(p + 8);
+    char d[160];
+    if (cnt != r->file_frames) {
+        snprintf(d, sizeof d, "the index lists %llu frames, the stream holds %llu", (unsigned long long)cnt,
+                 (unsigned long long)r->file_frames);
+        return set_err(r, GF_EFORMAT, "%s", d);
+    }
+    if (raw != cnt * GF_INDEX_ENTRY_LEN || raw > (uint64_t)(len - 16) * GF_MAX_INFLATE_RATIO + 64)
+        return set_err(r, GF_EFORMAT, "index entries' length", NULL);
+    int rc = gf_i_inflate_buf(&r->zs, &r->body, (size_t)raw, p + 16, len - 16);
+    if (rc == GF_ENOMEM) return nomem(r, "checking the index needs", (double)raw);
+    if (rc) return set_err(r, rc, "index entries do not inflate", NULL);
+    for (uint64_t i = 0; i < cnt; i++) {
+        const unsigned char *got = r->body.data + i * GF_INDEX_ENTRY_LEN, *want = r->entries.data + i * GF_INDEX_ENTRY_LEN;
+        if (memcmp(got, want, GF_INDEX_ENTRY_LEN)) {
+            snprintf(d, sizeof d,
+                     "index entry %llu names byte %llu, t = %.9g s; frame %llu of the stream is at byte %llu, t = %.9g s",
+                     (unsigned long long)i, (unsigned long long)gf_i_get64(got), gf_i_getf64(got + 8),
+                     (unsigned long long)i, (unsigned long long)gf_i_get64(want), gf_i_getf64(want + 8));
+            return set_err(r, GF_EFORMAT, "%s", d);
+        }
+    }
     return GF_OK;
 }
 
@@ -680,6 +734,11 @@ static int next_record(gf_reader *r, uint32_t *type, int follow_files)
         case GF_REC_INDEX:
             r->index_seen = 1;
             r->index_offset = r->rec_offset;
+            r->index_record = r->rec_record;
+            r->index_payload.len = 0;
+            if ((r->check & GF_CHECK_INDEX) && r->crc_valid &&
+                gf_i_buf_append(&r->index_payload, r->payload.data, r->payload.len))
+                return nomem(r, "checking the index needs", (double)r->payload.len);
             return GF_OK;
         case GF_REC_CHECKPOINT:
             r->file_checkpoints++;
@@ -693,6 +752,11 @@ static int next_record(gf_reader *r, uint32_t *type, int follow_files)
         case GF_REC_END: {
             rc = parse_end(r);
             if (rc) return rc;
+            if ((r->check & GF_CHECK_INDEX) && r->crc_valid && r->index_seen) {
+                uint64_t ro = r->rec_offset, rr = r->rec_record;
+                if ((rc = check_index_record(r))) return rc;
+                r->rec_offset = ro, r->rec_record = rr;
+            }
             if (crc_ok_before && r->crc_valid) {
                 uint32_t declared = gf_i_get32(r->payload.data + 40);
                 if (declared != stream_crc_before)
@@ -882,6 +946,31 @@ int gf_reader_resync(gf_reader *r, uint64_t *from, uint64_t *to)
 
 /* ---- Seeking ------------------------------------------------------------ */
 
+/* The least length of a frame record: header and prefix. */
+#define FRAME_RECORD_MIN (GF_RECHDR_LEN + GF_FRAME_PREFIX_LEN)
+
+/* Are these entries, read from a file, what an index is (gframe(5), INDX)?
+ * Offsets rising by at least a frame record at a time, within the records
+ * before the index at ioff; record numbers rising from 1; times finite and
+ * never falling, no entry repeating the one before it; flags only the key
+ * bit.  In memory, O(entries): the records are checked where a seek relies
+ * on them. */
+static int index_plausible(const index_entry *ix, uint64_t cnt, uint64_t ioff)
+{
+    for (uint64_t i = 0; i < cnt; i++) {
+        const index_entry *e = &ix[i];
+        if (e->offset < GF_HEADER_LEN + GF_RECHDR_LEN || e->offset > ioff - FRAME_RECORD_MIN || e->record == 0 ||
+            !isfinite(e->time) || (e->flags & ~GF_FRAME_KEY))
+            return 0;
+        if (i == 0) continue;
+        const index_entry *d = &ix[i - 1];
+        if (e->offset < d->offset + FRAME_RECORD_MIN || e->record <= d->record || e->time < d->time ||
+            (e->time == d->time && e->step == d->step))
+            return 0;
+    }
+    return 1;
+}
+
 static int load_index_from_end(gf_reader *r, off_t size)
 {
     if (size < GF_HEADER_LEN + GF_END_RECORD_LEN) return GF_EFORMAT;
@@ -901,6 +990,9 @@ static int load_index_from_end(gf_reader *r, off_t size)
     if (fseeko(r->fp, (off_t)ioff, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return GF_EFORMAT;
     if (gf_i_rechdr_get(h, &type, &len, &crc) || type != GF_REC_INDEX || len < 16 || ioff + GF_RECHDR_LEN + len != before)
         return GF_EFORMAT;
+    /* every entry names a frame record before the index: no more entries
+     * than such records fit there, whatever the count claims */
+    if (frames > (ioff - GF_HEADER_LEN) / FRAME_RECORD_MIN) return GF_EFORMAT;
     unsigned char *pl = malloc(len);
     if (!pl) return GF_ENOMEM;
     int rc = GF_EFORMAT;
@@ -918,11 +1010,15 @@ static int load_index_from_end(gf_reader *r, off_t size)
                     ix[i].flags = gf_i_get32(q + 24);
                     ix[i].record = gf_i_get32(q + 28);
                 }
-                free(r->index);
-                r->index = ix;
-                r->nindex = cnt;
-                ix = NULL;
-                rc = GF_OK;
+                if (index_plausible(ix, cnt, ioff)) {
+                    free(r->index);
+                    r->index = ix;
+                    r->nindex = cnt;
+                    ix = NULL;
+                    rc = GF_OK;
+                }
+            } else if (!ent || !ix) {
+                rc = GF_ENOMEM;
             }
             free(ent);
             free(ix);
@@ -932,7 +1028,7 @@ static int load_index_from_end(gf_reader *r, off_t size)
     return rc;
 }
 
-/* Does entry e point at a frame record with that time? */
+/* Does entry e point at a frame record with that time, step and key flag? */
 static int entry_valid(gf_reader *r, const index_entry *e)
 {
     unsigned char h[GF_RECHDR_LEN + GF_FRAME_PREFIX_LEN];
@@ -941,7 +1037,28 @@ static int entry_valid(gf_reader *r, const index_entry *e)
     if (fseeko(r->fp, (off_t)e->offset, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return 0;
     if (gf_i_rechdr_get(h, &type, &len, &crc) || type != GF_REC_FRAME) return 0;
     const unsigned char *p = h + GF_RECHDR_LEN;
-    return gf_i_getf64(p) == e->time && (gf_i_get16(p + 22) & GF_FRAME_KEY) == (e->flags & GF_FRAME_KEY);
+    return gf_i_getf64(p) == e->time && gf_i_get64(p + 8) == e->step &&
+           (gf_i_get16(p + 22) & GF_FRAME_KEY) == (e->flags & GF_FRAME_KEY);
+}
+
+/* Are entries a and a + 1 consecutive frames: from a's record to b's, only
+ * records that are not frames (checkpoints), the record numbers agreeing? */
+static int span_valid(gf_reader *r, size_t a)
+{
+    const index_entry *e = &r->index[a], *next = &r->index[a + 1];
+    uint64_t off = e->offset, rec = e->record;
+    for (int first = 1; off < next->offset; first = 0) {
+        unsigned char h[GF_RECHDR_LEN];
+        uint32_t type, crc;
+        uint64_t len;
+        if (fseeko(r->fp, (off_t)off, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return 0;
+        if (gf_i_rechdr_get(h, &type, &len, &crc) || type == GF_REC_END || type == GF_REC_INDEX ||
+            (type == GF_REC_FRAME) != first)
+            return 0;
+        off += GF_RECHDR_LEN + len;
+        rec++;
+    }
+    return off == next->offset && rec == next->record;
 }
 
 /* Walk record headers from the first record after the header; frames become
@@ -1057,9 +1174,14 @@ int gf_reader_seek_time(gf_reader *r, double t)
         size_t k = i;
         while (k > 0 && !(r->index[k].flags & GF_FRAME_KEY)) k--;
         if (!r->index_trusted) {
-            /* an index read from the file may be stale: check the two
-             * entries we rely on, rebuild from the records if either lies */
-            int good = entry_valid(r, &r->index[k]) && entry_valid(r, &r->index[i]);
+            /* an index read from the file may be stale or lie: check the
+             * entries we rely on, rebuild from the records if one does.
+             * Frame i must be what it says, and so must the key frame k we
+             * start from; the frames from k to i are checked as they are
+             * read; when i is that key frame, the frame before it must be
+             * what it says too, and right before it. */
+            int good = entry_valid(r, &r->index[k]) && entry_valid(r, &r->index[i]) &&
+                       (k < i || i == 0 || (entry_valid(r, &r->index[i - 1]) && span_valid(r, i - 1)));
             if (fseeko(r->fp, (off_t)r->offset, SEEK_SET)) return set_err(r, GF_ESYS, NULL, NULL);
             if (!good) {
                 rc = rebuild_index(r);
@@ -1083,10 +1205,24 @@ int gf_reader_seek_time(gf_reader *r, double t)
             for (int f2 = 0; f2 < GF_NFIELDS; f2++) r->has_prev[f2] = 0;
         }
         gf_frame f;
+        size_t file = r->cur;
+        int lied = 0;
         for (;;) {
+            uint64_t j = r->file_frames; /* the entry of the frame read next */
             rc = gf_reader_next_frame(r, &f);
             if (rc) return rc;
+            if (!r->index_trusted && r->cur == file &&
+                (j >= r->nindex || r->rec_offset != r->index[j].offset || f.time != r->index[j].time)) {
+                lied = 1; /* the index does not list the frames read through */
+                break;
+            }
             if (f.time >= t - slack) break;
+        }
+        if (lied) {
+            rc = rebuild_index(r);
+            if (fseeko(r->fp, (off_t)r->offset, SEEK_SET)) return set_err(r, GF_ESYS, NULL, NULL);
+            if (rc) return set_err(r, rc, "building the frame index", NULL);
+            continue;
         }
         r->pending = 1;
         r->pending_frame = f;

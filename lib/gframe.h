@@ -258,11 +258,14 @@ void gf_reader_want(gf_reader *r, unsigned fields);
  *                  checked, and each quant field's delta chain followed,
  *                  whether the field is decoded (gf_reader_want) or not;
  *  GF_CHECK_VALUES also, f64 and f32 blocks hold finite values only
- *                  (gframe(5)): GF_EFORMAT naming the grain otherwise.
- * Memory: one block's inflated bytes; nothing is decoded for fields not
- * wanted.  Default 0. */
+ *                  (gframe(5)): GF_EFORMAT naming the grain otherwise;
+ *  GF_CHECK_INDEX  the index record lists exactly the frames read (offset,
+ *                  time, step, key flag, record number): GF_EFORMAT otherwise.
+ * Memory: one block's inflated bytes, and 32 bytes per frame for
+ * GF_CHECK_INDEX; nothing is decoded for fields not wanted.  Default 0. */
 #define GF_CHECK_BLOCKS 1u
 #define GF_CHECK_VALUES 2u
+#define GF_CHECK_INDEX 4u
 void gf_reader_check(gf_reader *r, unsigned checks);
 /* The scene of the trajectory (of its first file).  Never NULL after a
  * successful open. */
@@ -278,7 +281,8 @@ void gf_reader_version(const gf_reader *r, unsigned *major, unsigned *minor);
 int gf_reader_next_frame(gf_reader *r, gf_frame *f);
 /* Jump to the first frame with time >= t (minus a relative 1e-9 slack): on a
  * seekable file by the index (read at the end, or rebuilt by scanning record
- * headers when missing or stale), on a pipe by reading forward.  Frames are
+ * headers when missing, stale or not what it claims: gframe(5), INDX),
+ * on a pipe by reading forward.  Frames are
  * still decoded exactly (delta frames from their key frame).  Then
  * gf_reader_next_frame returns that frame. */
 int gf_reader_seek_time(gf_reader *r, double t);

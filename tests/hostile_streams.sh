@@ -183,6 +183,17 @@ refuses "rdf: the same" "^rdf: grains-2e26.gfr: $nomem" "$BIN/rdf" grains-2e26.g
 py_refuses "stack('pos'): says what it would need" \
     "grains-2e26.gfr: record 1 at byte 176: out of memory \(decoding 67108864 grains' positions needs about 3.0 GiB\)" \
     stack grains-2e26.gfr pos
+# an index claiming 2^24 entries (512 MiB) for 6 frames: refused by what
+# the file can hold before anything is allocated, rebuilt from the records
+refuses "gframe verify: the end record's count of 2^24 frames" \
+    "^gframe verify: index-claims-2e24.gfr: record 9 at byte [0-9]+: malformed record \(end record counts do not match the stream\)" \
+    "$G" verify index-claims-2e24.gfr
+[ "$(times "$G" dump --fields pos --from 0.02 index-claims-2e24.gfr)" = "0.02 0.029999999999999999 0.040000000000000001 0.050000000000000003 " ]
+ok $? "gframe dump --from 0.02 seeks without holding the 512 MiB index: $(times "$G" dump --fields pos --from 0.02 index-claims-2e24.gfr)"
+c_run "$G" dump --fields pos --from 0.02 index-claims-2e24.gfr
+ok $s "... within 512 MB (status $s)"
+py_passes "window(0.02, 0.05) seeks the same" window index-claims-2e24.gfr 0.02 0.05
+
 # ---- item 9: recover under a memory limit ------------------------------------------
 # an intact input that cannot be read in the memory given: an error exit and
 # no output, never an empty "recovered" stream and exit 0
@@ -201,6 +212,28 @@ passes "... which verifies" "$G" verify rec.gfr
 passes "gframe recover of the valid stream" "$G" recover -o recv.gfr valid.gfr
 "$G" dump recv.gfr 2>/dev/null | grep -v '^#' >recv.txt && "$G" dump valid.gfr | grep -v '^#' | cmp -s - recv.txt
 ok $? "... copies every frame"
+
+# ---- item 12: an index whose middle lies -----------------------------------------
+for f in index-middle-reversed index-time-lie index-offset-lie index-at-checkpoint; do
+    [ "$(times "$G" dump --fields pos --from 0.05 --to 0.08 $f.gfr)" = "0.050000000000000003 0.059999999999999998 0.070000000000000007 0.080000000000000002 " ]
+    ok $? "$f.gfr: gframe dump --from 0.05 --to 0.08 gives t = 0.05 .. 0.08 ($(times "$G" dump --fields pos --from 0.05 --to 0.08 $f.gfr))"
+    c_run "$BIN/msd" --from 0.05 --to 0.08 $f.gfr
+    [ $s -eq 0 ] && grep -q '^# frames: 4$' out.txt
+    ok $? "$f.gfr: msd --from 0.05 --to 0.08 holds 4 frames"
+    "$G" dump --fields pos --from 0.06 --to 0.06 $f.gfr >one.txt 2>&1 && "$G" dump --fields pos valid.gfr |
+        awk '$1 == "0.059999999999999998"' | cmp -s - <(grep -v '^#' one.txt)
+    ok $? "$f.gfr: gframe dump --from 0.06 --to 0.06 gives that frame's values"
+    refuses "$f.gfr: gframe verify reports the index" \
+        "^gframe verify: $f.gfr: record 15 at byte 3398: malformed record \(index entry [0-9]+ names byte [0-9]+, t = [0-9.]+ s; frame [0-9]+ of the stream is at byte [0-9]+, t = [0-9.]+ s\)" \
+        "$G" verify $f.gfr
+    py_passes "$f.gfr: by index (run[5] ...) and iteration, the frames as encoded" expect $f.gfr $f.expect
+    py_run window $f.gfr 0.05 0.08
+    [ "$(tr '\n' ' ' <out.txt)" = "0.050000000000000003 0.059999999999999998 0.070000000000000007 0.080000000000000002 " ] || [ -z "$PY" ]
+    ok $? "python: $f.gfr: window(0.05, 0.08) gives t = 0.05 .. 0.08 ($(tr '\n' ' ' <out.txt))"
+    py_run index $f.gfr 5
+    [ "$(cat out.txt)" = 0.050000000000000003 ] || [ -z "$PY" ]
+    ok $? "python: $f.gfr: run[5] is the frame at t = 0.05 ($(cat out.txt))"
+done
 
 # ---- item 13: non-finite and absurd values ---------------------------------------
 nan="record 4 at byte 841: frame at t = 0.02 s \(step 2000\): grain 1's position is not finite \(nan, 1.0858000000000001, 0.22\)"

@@ -211,11 +211,11 @@ static int run_verify(gt_opts *o, int argc, char **argv)
     uint64_t frames = 0;
     gf_frame f;
     if (!rc) {
-        /* every block inflated and checked, its values finite; nothing
-         * decoded, so memory stays that of one block whatever the grain
-         * count (gframe(5), MEMORY) */
+        /* every block inflated and checked, its values finite, the index
+         * what the frames are; nothing decoded, so memory stays that of one
+         * block whatever the grain count (gframe(5), MEMORY) */
         gf_reader_want(r, 0);
-        gf_reader_check(r, GF_CHECK_BLOCKS | GF_CHECK_VALUES);
+        gf_reader_check(r, GF_CHECK_BLOCKS | GF_CHECK_VALUES | GF_CHECK_INDEX);
     }
     while (!rc && (rc = gf_reader_next_frame(r, &f)) == GF_OK) frames++;
     if (rc != GF_END) {

@@ -57,9 +57,11 @@ Trajectory
                                  naming the frame and grain otherwise.
     len(trajectory), trajectory[i], trajectory[-1], trajectory[a:b]
                                  by the frame index of each file (read from
-                                 the file when it matches it, else rebuilt
-                                 by walking record headers); a frame is
-                                 decoded from the key frame at or before it.
+                                 the file when it is what it claims, and
+                                 checked against the records where used;
+                                 else rebuilt by walking record headers);
+                                 a frame is decoded from the key frame at
+                                 or before it.
     times                        every frame's time, from the index.
     close(), with ... as t:      the file indexed reading keeps open.
 

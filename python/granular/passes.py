@@ -7,7 +7,10 @@ seek_time() is gf_reader_seek_time: on a regular file it finds, through the
 frame index, the first frame at or after a time (less a relative slack of
 1e-9, so that a time printed with %.17g selects its frame), goes back to
 the key frame at or before it and decodes forward from there; files that
-end before the time are skipped whole.  window() is the time window of
+end before the time are skipped whole.  An index read from the file is
+checked where the seek relies on it (the target, the key frame, the frame
+before the target, and every frame read through on the way), and rebuilt
+from the records when it lies there.  window() is the time window of
 gframe cat, dump and xyz (gt_window.c): the frames a bound names (Naming:
 a gransim stream's frames by the time the run asked for, within half a
 step, or by their stored times as printed), every k-th, and then the rest
@@ -133,10 +136,17 @@ class Pass:
                 f.frames += 1
                 return frame
 
-    def _first_from(self, t):
-        """Read on to the first frame at or after t (less the slack)."""
+    def _first_from(self, t, check=None):
+        """Read on to the first frame at or after t (less the slack); with
+        check (the file's index, not trusted), each frame read in that file
+        must be the index's entry for it, else _Lied is raised."""
+        cur = self.cur
         while True:
+            f, j = self.file, self.file.frames  # the entry of the frame read next
             frame = self.next_frame()
+            if check is not None and frame is not None and self.cur == cur and (
+                    j >= len(check) or f.rec_offset != check[j]["offset"] or frame.time != check[j]["time"]):
+                raise _Lied()
             if frame is None or frame.time >= t - slack(t):
                 return frame
             if self.decoder.pending_bytes >= CHUNK_BYTES:
@@ -164,9 +174,11 @@ class Pass:
             while k > 0 and not index[k]["flags"] & FRAME_KEY:
                 k -= 1
             if not f.index_trusted:
-                # an index read from the file may be stale: check the two
-                # entries relied on, rebuild from the records if either lies
-                good = f.entry_valid(index[k]) and f.entry_valid(index[i])
+                # an index read from the file may be stale or lie: check the
+                # entries relied on (as gf_reader_seek_time), rebuild from the
+                # records if one does
+                good = (f.entry_valid(index[k]) and f.entry_valid(index[i]) and
+                        (k < i or i == 0 or (f.entry_valid(index[i - 1]) and f.span_valid(index[i - 1], index[i]))))
                 f.fp.seek(f.offset)
                 if not good:
                     f.rebuild_index()
@@ -177,8 +189,18 @@ class Pass:
             if not forward:
                 f.seek_to(index[k], k)
                 self.decoder.restart()
-            break
+            if f.index_trusted:
+                return self._first_from(t)
+            try:
+                return self._first_from(t, index)
+            except _Lied:
+                self.decoder.flush()  # the frames read through are dropped, their chains decoded
+                f.rebuild_index()  # they are not what it lists
         return self._first_from(t)
+
+
+class _Lied(Exception):
+    """An index read from a file does not list the frames read through."""
 
 
 def window(paths, first, want, t_from=None, t_to=None, every=1, chunk=CHUNK_FRAMES, fresh=None):

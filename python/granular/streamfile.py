@@ -13,10 +13,11 @@ before it and the absence of trailing bytes.  Checkpoints and record types
 of newer minor versions are counted or skipped.
 
 The index (ensure_index) is the writer's INDX record when the end record
-at the file's end points at one that matches the file, and otherwise is
-rebuilt by walking record headers, as gf_reader.c does.  The walk also
-notes where it met damage, if anywhere, so that a caller asking how many
-frames a damaged file has gets an error, not a guess.
+at the file's end points at one that matches the file and is what an
+index is (entries in order, within the file, no more than it can hold),
+and otherwise is rebuilt by walking record headers, as gf_reader.c does.
+The walk also notes where it met damage, if anywhere, so that a caller
+asking how many frames a damaged file has gets an error, not a guess.
 """
 import os
 import stat
@@ -28,7 +29,7 @@ import numpy as np
 from .codec import decode_substrate
 from .errors import Damage, FormatError
 from .layout import (CHECKPOINT, END, END_PAYLOAD, END_PAYLOAD_LEN, END_RECORD_LEN, FRAME, FRAME_KEY,
-                     FRAME_PREFIX, FRAME_PREFIX_LEN, HEADER_LEN, INDEX, INDEX_ENTRY_LEN, MAGIC,
+                     FRAME_PREFIX, FRAME_PREFIX_LEN, FRAME_RECORD_MIN, HEADER_LEN, INDEX, INDEX_ENTRY_LEN, MAGIC,
                      MAX_SCENE_TEXT, MAX_SUBSTRATE, READ_CHUNK, RECORD_HEADER_LEN, SCENE, SUBSTRATE,
                      VERSION_MAJOR, inflatable, inflate, parse_record_header)
 from .scene import RUN_LENGTH, first_difference, parse_scene_text
@@ -254,6 +255,10 @@ class StreamFile:
             return None
         if rtype != INDEX or length < 16 or ioff + RECORD_HEADER_LEN + length != before:
             return None
+        # every entry names a frame record before the index: no more entries
+        # than such records fit there, whatever the count claims
+        if frames > (ioff - HEADER_LEN) // FRAME_RECORD_MIN:
+            return None
         payload = self.fp.read(length)
         if len(payload) != length or zlib.crc32(payload) != crc:
             return None
@@ -261,10 +266,10 @@ class StreamFile:
         if count != frames or raw != count * INDEX_ENTRY_LEN or not inflatable(raw, length - 16):
             return None
         try:
-            entries = inflate(payload[16:], raw)
+            entries = np.frombuffer(inflate(payload[16:], raw), INDEX_DTYPE)
         except Damage:
             return None
-        return np.frombuffer(entries, INDEX_DTYPE)
+        return entries if _plausible(entries, ioff) else None
 
     def entry_valid(self, entry):
         """Does an index entry point at a frame record of its time and key
@@ -277,8 +282,30 @@ class StreamFile:
             rtype, _length, _crc = parse_record_header(h[:RECORD_HEADER_LEN])
         except Damage:
             return False
-        time, _step, _n, _nblocks, flags = FRAME_PREFIX.unpack_from(h, RECORD_HEADER_LEN)
-        return rtype == FRAME and time == entry["time"] and (flags & FRAME_KEY) == (entry["flags"] & FRAME_KEY)
+        time, step, _n, _nblocks, flags = FRAME_PREFIX.unpack_from(h, RECORD_HEADER_LEN)
+        return (rtype == FRAME and time == entry["time"] and step == entry["step"] and
+                (flags & FRAME_KEY) == (entry["flags"] & FRAME_KEY))
+
+    def span_valid(self, a, b):
+        """Are index entries a and b consecutive frames: from a's record to
+        b's only records that are not frames, the record numbers agreeing?
+        (Moves the file position: callers seek back.)"""
+        off, rec, first = int(a["offset"]), int(a["record"]), True
+        while off < b["offset"]:
+            self.fp.seek(off)
+            h = self.fp.read(RECORD_HEADER_LEN)
+            if len(h) != RECORD_HEADER_LEN:
+                return False
+            try:
+                rtype, length, _crc = parse_record_header(h)
+            except Damage:
+                return False
+            if rtype in (END, INDEX) or (rtype == FRAME) != first:
+                return False
+            off += RECORD_HEADER_LEN + length
+            rec += 1
+            first = False
+        return off == b["offset"] and rec == b["record"]
 
     def rebuild_index(self):
         """Walk the record headers from the first record; frames become
@@ -334,6 +361,22 @@ class StreamFile:
         self.frames = frames_before
         self.index_offset = None
         self.ended = False
+
+
+def _plausible(e, ioff):
+    """Are index entries read from a file what an index is (gframe(5),
+    INDX)?  Offsets rising by at least a frame record at a time, within the
+    records before the index at ioff; record numbers rising from 1; times
+    finite and never falling, no entry repeating the one before it; flags
+    only the key bit (as gf_reader.c, index_plausible)."""
+    if not len(e):
+        return True
+    off, rec, t, step = e["offset"], e["record"], e["time"], e["step"]
+    if (off.min() < HEADER_LEN + RECORD_HEADER_LEN or off.max() > ioff - FRAME_RECORD_MIN or rec.min() == 0 or
+            not np.isfinite(t).all() or (e["flags"] & ~np.uint32(FRAME_KEY)).any()):
+        return False
+    return bool((off[1:] >= off[:-1] + FRAME_RECORD_MIN).all() and (rec[1:] > rec[:-1]).all() and
+                (t[1:] >= t[:-1]).all() and not ((t[1:] == t[:-1]) & (step[1:] == step[:-1])).any())
 
 
 def _parse_scene(payload):

@@ -22,7 +22,7 @@ import numpy as np
 from .errors import Damage, FormatError
 from .layout import FIELDS, FRAME, FRAME_KEY, FRAME_PREFIX, RECORD_HEADER_LEN
 from .frames import FrameDecoder, check_values
-from .passes import CHUNK_BYTES, window
+from .passes import CHUNK_BYTES, _Lied, window
 from .streamfile import INDEX_DTYPE, StreamFile
 
 
@@ -234,9 +234,11 @@ class Trajectory:
                 k -= 1
             f, decoder = self._open_cursor(j)
             if not fi.trusted:
-                # an index read from the file may be stale: check the two
-                # entries relied on, rebuild from the records if either lies
-                good = f.entry_valid(ix[k]) and f.entry_valid(ix[i])
+                # an index read from the file may be stale or lie: check the
+                # entries relied on, rebuild from the records if one does
+                # (the frames from k to i are checked as they are read)
+                good = (f.entry_valid(ix[k]) and f.entry_valid(ix[i]) and
+                        (k < i or i == 0 or (f.entry_valid(ix[i - 1]) and f.span_valid(ix[i - 1], ix[i]))))
                 f.fp.seek(f.offset)
                 if not good:
                     self._rebuild(j)
@@ -245,7 +247,10 @@ class Trajectory:
                 f.seek_to(ix[k], k)
                 decoder.restart()
             try:
-                frame = self._read_on(f, decoder, i)
+                frame = self._read_on(f, decoder, i, None if fi.trusted else ix)
+            except _Lied:
+                self._rebuild(j)  # the frames read through are not what it lists
+                continue
             except BaseException:
                 self._close_cursor()
                 raise
@@ -276,8 +281,10 @@ class Trajectory:
             f.close()
 
     @staticmethod
-    def _read_on(f, decoder, i):
-        """Decode frames from the file's position up to its frame i."""
+    def _read_on(f, decoder, i, check=None):
+        """Decode frames from the file's position up to its frame i; with
+        check (the file's index, not trusted), each frame read must be its
+        entry, else _Lied is raised."""
         while not f.ended:
             rtype, payload = f.next_record()
             if rtype != FRAME:
@@ -286,6 +293,9 @@ class Trajectory:
                 frame = decoder.decode(payload, f.frames, (f.name, f.rec_record, f.rec_offset))
             except Damage as d:
                 raise f.error(d) from None
+            if check is not None and (f.frames >= len(check) or f.rec_offset != check[f.frames]["offset"] or
+                                      frame.time != check[f.frames]["time"]):
+                raise _Lied()
             f.frames += 1
             if f.frames - 1 == i:
                 decoder.flush()

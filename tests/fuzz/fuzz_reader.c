@@ -124,7 +124,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         lseek(fd, 0, SEEK_SET);
         if (!open_counted(&r, fd, size)) {
             gf_reader_want(r, 0);
-            gf_reader_check(r, GF_CHECK_BLOCKS | GF_CHECK_VALUES);
+            gf_reader_check(r, GF_CHECK_BLOCKS | GF_CHECK_VALUES | GF_CHECK_INDEX);
             gf_frame f;
             int frames = 0;
             while (gf_reader_next_frame(r, &f) == GF_OK && frames < 100000) frames++;
