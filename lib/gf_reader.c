@@ -191,7 +191,12 @@ static int read_header(gf_reader *r)
     if (rc) return set_err(r, rc, "inside the stream header", NULL);
     r->major = gf_i_get16(h + 8);
     r->minor = gf_i_get16(h + 10);
-    if (r->major > GF_VERSION_MAJOR || r->major == 0) {
+    if (r->major == 0) {
+        char v[64];
+        snprintf(v, sizeof v, "format version 0.%u does not exist: the first is 1.0", r->minor);
+        return set_err(r, GF_EFORMAT, "stream header: %s", v);
+    }
+    if (r->major > GF_VERSION_MAJOR) {
         char v[32];
         snprintf(v, sizeof v, "%u.%u", r->major, r->minor);
         return set_err(r, GF_EVERSION, "format %s; this library reads major version 1", v);

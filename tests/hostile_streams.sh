@@ -285,4 +285,12 @@ order end-index-past "record 16 at byte 3617: malformed record \(the end record 
 order end-index-not-index "record 16 at byte 3617: malformed record \(the end record puts the index at byte 221, it is at byte 3398\)"
 order duplicate-frame "record 7 at byte 1507: malformed record \(a duplicate frame: the time and step of the frame before it\)"
 
+# ---- smaller: version 0.0 ---------------------------------------------------------
+v0="record 0 at byte 0: malformed record \(stream header: format version 0.0 does not exist: the first is 1.0\)"
+refuses "gframe verify: version 0.0 is no newer major" "^gframe verify: version-0.0.gfr: $v0" "$G" verify version-0.0.gfr
+py_refuses "the same" "version-0.0.gfr: $v0" iter version-0.0.gfr
+refuses "gframe verify: version 2.0 is a newer major" \
+    "^gframe verify: version-2.0.gfr: record 0 at byte 0: stream written by a newer major format version \(format 2.0; this library reads major version 1\)" \
+    "$G" verify version-2.0.gfr
+
 finish

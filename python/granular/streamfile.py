@@ -96,7 +96,9 @@ class StreamFile:
         if got < HEADER_LEN:
             raise Damage("truncated", "inside the stream header")
         major, minor = struct.unpack_from("<HH", h, 8)
-        if major > VERSION_MAJOR or major == 0:
+        if major == 0:
+            raise Damage("format", "stream header: format version 0.%d does not exist: the first is 1.0" % minor)
+        if major > VERSION_MAJOR:
             raise Damage("version", "format %d.%d; this library reads major version %d" % (major, minor, VERSION_MAJOR))
         self.version = (major, minor)
         self.crc = zlib.crc32(h)
