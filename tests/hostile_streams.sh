@@ -293,4 +293,24 @@ refuses "gframe verify: version 2.0 is a newer major" \
     "^gframe verify: version-2.0.gfr: record 0 at byte 0: stream written by a newer major format version \(format 2.0; this library reads major version 1\)" \
     "$G" verify version-2.0.gfr
 
+# ---- smaller: a resume against a swapped output ------------------------------------
+# the checkpoint vouches for the output's first bytes and their CRC32: another
+# stream put in its place is named as such, with those bytes, and left alone
+S=$BIN/gransim
+"$S" --L 4 --n 10 --transient 0 --time 0.3 --every 0.01 --checkpoint ck --checkpoint-every 0.1 -q -o a.gfr &&
+    "$S" --L 4 --n 10 --seed 7 --transient 0 --time 0.3 --every 0.01 -q -o other.gfr && cp ck.prev mid.ck
+ok $? "a run with checkpoints, and another"
+vouch='does not hold the [0-9]+ bytes \(CRC32 [0-9a-f]{8}\) the checkpoint vouches for \(its records do not end there: another stream, or one changed\)'
+head -c 13000 other.gfr >a.gfr && cp a.gfr swapped.gfr && cp mid.ck ck1
+run - 120 "$S" --resume ck1 --checkpoint ck1 -q
+check_refusal "resume with another stream's unfinished output in place: named, with the bytes vouched for" "^gransim: .*a.gfr: $vouch"
+cmp -s a.gfr swapped.gfr
+ok $? "... and left as it was"
+cp other.gfr a.gfr && cp ck ck2
+run - 120 "$S" --resume ck2 --checkpoint ck2 -q
+check_refusal "resume of the finished run with another complete stream in place (it exited 0)" \
+    "^gransim: .*a.gfr: .*\(CRC32 [0-9a-f]{8}\) the checkpoint vouches for \(those bytes have another CRC32: another stream, or one changed\)"
+cmp -s a.gfr other.gfr
+ok $? "... and left as it was"
+
 finish

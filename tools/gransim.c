@@ -26,6 +26,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <zlib.h>
+
 #include "gframe.h"
 #include "gs_law.h"
 #include "gs_sim.h"
@@ -133,6 +135,16 @@ static const char *why(int rc)
     static char buf[256];
     snprintf(buf, sizeof buf, "%s%s%s", gf_strerror(rc), rc == GF_ESYS ? ": " : "", rc == GF_ESYS ? strerror(errno) : "");
     return buf;
+}
+
+/* Why a file does not hold what a checkpoint vouches for (gf_writer_resume):
+ * records that do not end at its byte count are another stream's, or one
+ * changed, not "malformed". */
+static const char *vouch_why(int rc)
+{
+    return rc == GF_EFORMAT ? "its records do not end there: another stream, or one changed"
+           : rc == GF_ECRC  ? "those bytes have another CRC32: another stream, or one changed"
+                            : why(rc);
 }
 
 static const char *const type_name[GS_NTYPES] = {"sphere-sphere", "sphere-scatterer", "sphere-floor", "sphere-ceiling"};
@@ -785,6 +797,23 @@ static int stream_complete(const char *path, double *last)
     return complete;
 }
 
+/* 1 when the first `bytes` bytes of path have CRC32 crc: the output the
+ * checkpoint saw, not another stream put in its place. */
+static int holds_vouched(const char *path, uint64_t bytes, uint32_t crc)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char buf[1 << 16];
+    uLong c = crc32(0, NULL, 0);
+    while (f && bytes > 0) {
+        size_t k = fread(buf, 1, bytes < sizeof buf ? (size_t)bytes : sizeof buf, f);
+        if (k == 0) break;
+        c = crc32(c, buf, (uInt)k);
+        bytes -= k;
+    }
+    if (f) fclose(f);
+    return f && bytes == 0 && (uint32_t)c == crc;
+}
+
 /* The file the checkpoint vouches for, cut short by a kill without its end
  * record, is cut back to those bytes and closed with its index and end
  * record; a complete stream (its end record there: a run stopped by a
@@ -795,7 +824,11 @@ static int stream_complete(const char *path, double *last)
 static int finish_output(const run *r, const checkpoint *ck, double *last, long *holder, int *err)
 {
     const char *path = ck->output;
-    if (stream_complete(path, last)) return FIN_WHOLE;
+    if (stream_complete(path, last)) {
+        if (holds_vouched(path, ck->meta[M_BYTES], (uint32_t)ck->meta[M_CRC])) return FIN_WHOLE;
+        *err = GF_ECRC; /* a complete stream, but not the one the checkpoint saw */
+        return FIN_FAILED;
+    }
     int fd = open(path, O_RDWR), rc = GF_ESYS;
     gf_writer *w = NULL;
     if (fd >= 0 && gt_lock_try(fd, holder)) {
@@ -835,9 +868,9 @@ static void finish_previous(const run *r, const checkpoint *ck)
         gt_warn("%s: in use by process %ld: not finished; keep only its frames before t = %.9g s", prev, holder, t);
         break;
     case FIN_FAILED:
-        gt_warn("%s: cannot finish it at the checkpoint's %llu bytes (%s): keep only its frames before t = %.9g s "
-                "(gframe cat --to) before reading it with the new file",
-                prev, (unsigned long long)ck->meta[M_BYTES], why(err), t);
+        gt_warn("%s: cannot finish it at the %llu bytes (CRC32 %08x) the checkpoint vouches for (%s): keep only its "
+                "frames before t = %.9g s (gframe cat --to) before reading it with the new file",
+                prev, (unsigned long long)ck->meta[M_BYTES], (unsigned)ck->meta[M_CRC], vouch_why(err), t);
         break;
     }
 }
@@ -860,9 +893,9 @@ static void finish_complete(run *r, const checkpoint *ck)
     case FIN_BUSY:
         gt_die("%s: in use by process %ld", ck->output, holder);
     case FIN_FAILED:
-        gt_die("%s: the run is complete by its checkpoint, but its output cannot be finished at the %llu bytes the "
-               "checkpoint vouches for (%s)",
-               ck->output, (unsigned long long)ck->meta[M_BYTES], why(err));
+        gt_die("%s: the run is complete by its checkpoint, but its output cannot be finished at the %llu bytes (CRC32 "
+               "%08x) the checkpoint vouches for (%s)",
+               ck->output, (unsigned long long)ck->meta[M_BYTES], (unsigned)ck->meta[M_CRC], vouch_why(err));
     }
 }
 
@@ -894,15 +927,17 @@ static void open_output(run *r, int argc, char **argv, const checkpoint *ck)
          * by a later run that left no newer checkpoint here: cutting it
          * back would lose those frames */
         double last, t = (double)ck->meta[M_STEP] * r->sim.m.dt;
-        if (stream_complete(path, &last) && last > t * (1 + 1e-12))
+        if (stream_complete(path, &last) && last > t * (1 + 1e-12) &&
+            holds_vouched(path, ck->meta[M_BYTES], (uint32_t)ck->meta[M_CRC]))
             gt_die("%s: complete, with frames to t = %.9g s, past the checkpoint's t = %.9g s (a later run extended "
                    "it and left no newer checkpoint): not cut back; resume into a new file with -o, and read the two "
                    "with gframe cat --to %.9g for this one",
                    path, last, t, t);
         rc = gf_writer_resume(&r->w, r->out_fd, path, &r->wo, ck->meta[M_BYTES], (uint32_t)ck->meta[M_CRC]);
-        if (rc == GF_ECRC || rc == GF_ETRUNC)
-            gt_die("%s: does not hold the %llu bytes the checkpoint vouches for (%s): resume into a new file with -o",
-                   path, (unsigned long long)ck->meta[M_BYTES], gf_strerror(rc));
+        if (rc == GF_ECRC || rc == GF_ETRUNC || rc == GF_EFORMAT || rc == GF_EMAGIC || rc == GF_EVERSION)
+            gt_die("%s: does not hold the %llu bytes (CRC32 %08x) the checkpoint vouches for (%s): resume into a new "
+                   "file with -o",
+                   path, (unsigned long long)ck->meta[M_BYTES], (unsigned)ck->meta[M_CRC], vouch_why(rc));
     } else {
         /* a continuation in a new file: its frames go on from the checkpoint,
          * and the file the checkpoint vouches for is finished at those bytes */
