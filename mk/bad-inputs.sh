@@ -86,3 +86,25 @@ try "--bin 0" "$BIN/vdf" --bin 0 good.gfr
 try "--rmax beyond L/2" "$BIN/rdf" --rmax 50 good.gfr
 try "a substrate stream (no frames)" "$BIN/rdf" sub.gfr
 try "a damaged stream" "$BIN/rdf" truncated.gfr
+# issue 26: hostile streams
+# (made by tests/hostile/mkhostile.py, byte by byte from gframe(5), CRCs valid)
+HOSTILE=$(cd "$OLDPWD" && cd "$(dirname "$0")/.." && pwd)/tests/hostile/mkhostile.py
+python3 "$HOSTILE" . missing-pos scene-1gib grains-2e26 index-middle-reversed nan-pos far-pos frame-after-index \
+    end-index-past duplicate-frame version-0.0
+try "a frame without positions (gframe(5) allows it)" "$BIN/gframe" dump missing-pos.gfr
+try "a frame without positions" "$BIN/msd" missing-pos.gfr
+try "a 2.26 MB stream whose scene text inflates to 1 GiB" "$BIN/gframe" verify scene-1gib.gfr
+try "2^26 grains in 392 KB, with 512 MB of memory" sh -c "ulimit -v 524288; $BIN/msd grains-2e26.gfr"
+try "recover of an intact stream, with 150 MB of memory" sh -c "ulimit -v 153600; $BIN/gframe recover -o x.gfr grains-2e26.gfr"
+try "an index whose middle entries are out of order" "$BIN/gframe" verify index-middle-reversed.gfr
+try "a NaN position" "$BIN/msd" nan-pos.gfr
+try "a NaN position" "$BIN/gframe" verify nan-pos.gfr
+try "a grain at x = 1e300 cm" "$BIN/rdf" far-pos.gfr
+try "a frame after the index" "$BIN/gframe" verify frame-after-index.gfr
+try "an end record whose index offset lies past the file" "$BIN/gframe" verify end-index-past.gfr
+try "a frame twice in a row" "$BIN/gframe" verify duplicate-frame.gfr
+try "format version 0.0" "$BIN/gframe" info version-0.0.gfr
+"$BIN/gransim" --L 4 --n 10 --transient 0 --time 0.3 --every 0.01 --checkpoint swap.ck --checkpoint-every 0.1 --quiet \
+    -o swapped.gfr
+"$BIN/gransim" --L 4 --n 10 --seed 7 --transient 0 --time 0.3 --every 0.01 --quiet -o swapped.gfr
+try "--resume with another stream in place of the output" "$BIN/gransim" --resume swap.ck.prev --checkpoint swap.ck.prev
