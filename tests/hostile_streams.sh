@@ -35,20 +35,31 @@ ldd "$G" 2>/dev/null | grep -q 'libasan\|libubsan' && SANITIZED=1
 # OpenBLAS reserves memory per thread; one is plenty here
 export OPENBLAS_NUM_THREADS=1 PYTHONPATH=${GRANULAR_PYTHON:-$TOP/python}${PYTHONPATH:+:$PYTHONPATH}
 
-# run KB SECONDS CMD...: CMD under a memory limit (KB of address space) and a
-# time limit; its stdout in out.txt, stderr in err.txt, status in $s
+# run KB SECONDS CMD...: CMD under a memory limit (KB of address space, -
+# for none) and a time limit; its stdout in out.txt, stderr in err.txt,
+# status in $s
 run() {
     local kb=$1 secs=$2
     shift 2
     (
-        [ -z "$SANITIZED" ] && [ "$kb" != - ] && ulimit -v "$kb"
+        [ "$kb" != - ] && ulimit -v "$kb"
         exec timeout "$secs" "$@"
     ) >out.txt 2>err.txt </dev/null
     s=$?
 }
-# C tools: 512 MB of address space, 60 s; Python: 1.5 GB (numpy's own), 120 s
-c_run() { run 524288 60 "$@"; }
+# C tools: 512 MB of address space (none when sanitized), 60 s; Python
+# (never sanitized): 1.5 GB, numpy's own included, 120 s
+C_KB=524288
+[ -n "$SANITIZED" ] && C_KB=-
+c_run() { run $C_KB 60 "$@"; }
 py_run() { run 1572864 120 "$GEN_PY" "$TOP/tests/hostile/pyread.py" "$@"; }
+# limited DESC: 0 when the memory limits apply (the assertion can be made),
+# else a skip saying why
+limited() {
+    [ -z "$SANITIZED" ] && return 0
+    skip "$1: needs a memory limit, and a sanitized build has none"
+    return 1
+}
 
 # passes DESC CMD...: exit 0
 passes() {
@@ -177,9 +188,10 @@ py_refuses "the same" "scene-1gib.gfr: $gib" iter scene-1gib.gfr
 passes "gframe verify checks 2^26 grains in 392 KB within 512 MB (it held 4.8 GB)" "$G" verify grains-2e26.gfr
 passes "gframe info reads it" "$G" info grains-2e26.gfr
 nomem="record 1 at byte 176: out of memory \(67108864 grains' positions need 1.5 GiB\)"
-refuses "gframe dump: says what it would need" "^gframe dump: grains-2e26.gfr: $nomem" "$G" dump --fields pos grains-2e26.gfr
-refuses "msd: the same" "^msd: grains-2e26.gfr: $nomem" "$BIN/msd" grains-2e26.gfr
-refuses "rdf: the same" "^rdf: grains-2e26.gfr: $nomem" "$BIN/rdf" grains-2e26.gfr
+limited "gframe dump: says what it would need" &&
+    refuses "gframe dump: says what it would need" "^gframe dump: grains-2e26.gfr: $nomem" "$G" dump --fields pos grains-2e26.gfr
+limited "msd: the same" && refuses "msd: the same" "^msd: grains-2e26.gfr: $nomem" "$BIN/msd" grains-2e26.gfr
+limited "rdf: the same" && refuses "rdf: the same" "^rdf: grains-2e26.gfr: $nomem" "$BIN/rdf" grains-2e26.gfr
 py_refuses "stack('pos'): says what it would need" \
     "grains-2e26.gfr: record 1 at byte 176: out of memory \(decoding 67108864 grains' positions needs about 3.0 GiB\)" \
     stack grains-2e26.gfr pos
@@ -198,10 +210,8 @@ py_passes "window(0.02, 0.05) seeks the same" window index-claims-2e24.gfr 0.02 
 # an intact input that cannot be read in the memory given: an error exit and
 # no output, never an empty "recovered" stream and exit 0
 rm -f rec.gfr
-run 153600 60 "$G" recover -o rec.gfr grains-2e26.gfr
-if [ -n "$SANITIZED" ]; then
-    skip "recover under 150 MB: sanitized build"
-else
+if limited "gframe recover under 150 MB"; then
+    run 153600 60 "$G" recover -o rec.gfr grains-2e26.gfr
     check_refusal "gframe recover: out of memory is an error exit, said once" \
         "^gframe recover: grains-2e26.gfr: record 1 at byte 176: out of memory \(inflating a block of 67108864 grains' positions needs 192 MiB\)"
     [ ! -e rec.gfr ]
