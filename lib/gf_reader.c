@@ -6,10 +6,20 @@
  * against what the payload can contain before anything is allocated for it.
  * Errors are sticky and carry the file, record index and byte offset.
  *
+ * Memory follows the bytes that exist: a block is inflated into a buffer that
+ * grows with the output really produced, and the arrays of a field's values
+ * are taken once its first block has inflated, so a count that claims more
+ * than the data hold costs nothing; what a count the data do hold needs
+ * (24 bytes per grain per field, gf_reader_want) is named when it cannot be
+ * had.
+ *
  * Seeking uses the index the writer leaves before the end record; when it is
  * missing or does not match the file (a stale index after the file was
- * changed), one is rebuilt by walking record headers, which reads 48 bytes per
- * record instead of inflating anything.
+ * changed, or one that is not what it claims: entries out of order, past
+ * the index, more than the file can hold), one is rebuilt by walking record
+ * headers, which reads 48 bytes per record instead of inflating anything.
+ * The entries a seek relies on are checked against the records they name,
+ * and so are those it reads on through.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -42,6 +52,11 @@ struct gf_reader {
     uint64_t rec_offset;    /* start of the record being read */
     uint64_t rec_record;
     uint64_t file_frames, file_checkpoints;
+    int index_seen;         /* this file's index record was read ... */
+    uint64_t index_offset;  /* ... at this offset, as this record */
+    uint64_t index_record;
+    gf_i_buf entries;       /* GF_CHECK_INDEX: an index entry per frame of this file */
+    gf_i_buf index_payload; /* ... and the index record's payload, compared at the end record */
     uint32_t stream_crc;    /* CRC32 of every byte of this file read so far */
     int crc_valid;          /* cleared by a seek: we skipped bytes */
     int file_ended;
@@ -56,15 +71,16 @@ struct gf_reader {
     uint32_t nsub;
     uint32_t sub_crc;       /* CRC of the substrate payload, to compare files */
 
-    unsigned want;
+    unsigned want, check;
     gf_i_buf payload, body;
     double *data[GF_NFIELDS];
-    int64_t *q[2][GF_NFIELDS];
+    int64_t *chain[GF_NFIELDS]; /* quant: the last frame's integers, component-major */
     int has_prev[GF_NFIELDS];
     double prev_quantum[GF_NFIELDS];
     uint32_t n;
     int have_n;
     double last_time;
+    uint64_t last_step;
     int have_time;
     double file_first_time; /* first frame time of the current file */
     double prev_file_last_time;
@@ -99,6 +115,27 @@ static int set_err(gf_reader *r, int rc, const char *fmt, const char *arg)
     return rc;
 }
 
+/* Bytes for people: "1.5 GiB", "192 MiB", "3 KiB". */
+static void human(char *buf, size_t len, double bytes)
+{
+    static const char *const unit[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+    int u = 0;
+    while (bytes >= 1024 && u < 4) bytes /= 1024, u++;
+    snprintf(buf, len, u && bytes < 10 ? "%.1f %s" : "%.0f %s", bytes, unit[u]);
+}
+
+/* GF_ENOMEM, the detail saying what needed how much: "WHAT need(s) SIZE". */
+static int nomem(gf_reader *r, const char *what, double bytes)
+{
+    char size[32], d[200];
+    human(size, sizeof size, bytes);
+    snprintf(d, sizeof d, "%s %s", what, size);
+    return set_err(r, GF_ENOMEM, "%s", d);
+}
+
+static const char *const field_values[GF_NFIELDS] = {"positions", "velocities", "angular velocities"};
+static const char *const field_value[GF_NFIELDS] = {"position", "velocity", "angular velocity"};
+
 /* Read exactly n bytes or say why not: GF_OK, GF_ETRUNC (short), GF_ESYS. */
 static int read_exact(gf_reader *r, void *p, size_t n, size_t *got)
 {
@@ -116,6 +153,9 @@ static int open_file(gf_reader *r, size_t i)
     r->name = r->paths[i];
     r->offset = r->record = r->rec_offset = r->rec_record = 0;
     r->file_frames = r->file_checkpoints = 0;
+    r->index_seen = 0;
+    r->index_offset = 0;
+    r->entries.len = 0;
     r->file_ended = 0;
     r->stream_crc = 0;
     r->crc_valid = 1;
@@ -151,7 +191,12 @@ static int read_header(gf_reader *r)
     if (rc) return set_err(r, rc, "inside the stream header", NULL);
     r->major = gf_i_get16(h + 8);
     r->minor = gf_i_get16(h + 10);
-    if (r->major > GF_VERSION_MAJOR || r->major == 0) {
+    if (r->major == 0) {
+        char v[64];
+        snprintf(v, sizeof v, "format version 0.%u does not exist: the first is 1.0", r->minor);
+        return set_err(r, GF_EFORMAT, "stream header: %s", v);
+    }
+    if (r->major > GF_VERSION_MAJOR) {
         char v[32];
         snprintf(v, sizeof v, "%u.%u", r->major, r->minor);
         return set_err(r, GF_EVERSION, "format %s; this library reads major version 1", v);
@@ -180,7 +225,8 @@ static int read_record(gf_reader *r, uint32_t *type)
     r->payload.len = 0;
     while (r->payload.len < len) {
         size_t chunk = len - r->payload.len > (1u << 22) ? (1u << 22) : (size_t)(len - r->payload.len);
-        if (gf_i_buf_reserve(&r->payload, r->payload.len + chunk)) return set_err(r, GF_ENOMEM, NULL, NULL);
+        if (gf_i_buf_reserve(&r->payload, r->payload.len + chunk))
+            return nomem(r, "reading the record's payload needs", (double)r->payload.len + (double)chunk);
         rc = read_exact(r, r->payload.data + r->payload.len, chunk, &got);
         r->payload.len += got;
         if (rc) return set_err(r, rc, rc == GF_ETRUNC ? "inside a record payload" : NULL, NULL);
@@ -202,22 +248,28 @@ static int parse_scene(gf_reader *r, gf_scene **out)
     size_t len = r->payload.len;
     if (len < 8) return set_err(r, GF_EFORMAT, "scene record too short", NULL);
     uint64_t tlen = gf_i_get64(p);
-    if (tlen > (uint64_t)(len - 8) * GF_MAX_INFLATE_RATIO + 64 || tlen > (1u << 30))
-        return set_err(r, GF_ELIMIT, "scene text length", NULL);
-    char *text = malloc(tlen + 1);
-    if (!text) return set_err(r, GF_ENOMEM, NULL, NULL);
-    int rc = gf_i_inflate(&r->zs, text, tlen, p + 8, len - 8);
+    if (tlen > GF_MAX_SCENE_TEXT) {
+        char d[96];
+        snprintf(d, sizeof d, "scene text length %llu: gframe(5) allows at most %u bytes", (unsigned long long)tlen,
+                 GF_MAX_SCENE_TEXT);
+        return set_err(r, GF_ELIMIT, "%s", d);
+    }
+    if (tlen > (uint64_t)(len - 8) * GF_MAX_INFLATE_RATIO + 64) return set_err(r, GF_ELIMIT, "scene text length", NULL);
+    gf_i_buf text = {0};
+    int rc = gf_i_inflate_buf(&r->zs, &text, tlen, p + 8, len - 8);
+    if (!rc) rc = gf_i_buf_append(&text, "", 1);
     if (rc) {
-        free(text);
+        gf_i_buf_free(&text);
+        if (rc == GF_ENOMEM) return nomem(r, "the scene text needs", (double)tlen);
         return set_err(r, rc, "scene text does not inflate", NULL);
     }
-    text[tlen] = 0;
     gf_scene *s = gf_scene_new();
     int line = 0;
-    rc = s ? gf_scene_from_text(s, text, tlen, &line) : GF_ENOMEM;
-    free(text);
+    rc = s ? gf_scene_from_text(s, (const char *)text.data, tlen, &line) : GF_ENOMEM;
+    gf_i_buf_free(&text);
     if (rc) {
         gf_scene_free(s);
+        if (rc == GF_ENOMEM) return nomem(r, "the scene's parameters need more than", 3.0 * (double)tlen);
         return set_err(r, rc, "scene text", NULL);
     }
     *out = s;
@@ -233,21 +285,25 @@ static int parse_substrate(gf_reader *r, double **xy, uint32_t *n)
     size_t raw = (size_t)cnt * 16;
     if (cnt > GF_MAX_SUBSTRATE || raw > (uint64_t)(len - 8) * GF_MAX_INFLATE_RATIO + 64)
         return set_err(r, GF_ELIMIT, "substrate count", NULL);
-    unsigned char *stage = malloc(raw + 1);
-    double *v = malloc(raw + 1);
-    int rc = stage && v ? GF_OK : GF_ENOMEM;
-    if (!rc) rc = gf_i_inflate(&r->zs, stage, raw, p + 8, len - 8);
-    if (!rc) rc = gf_i_buf_reserve(&r->body, raw);
+    /* inflated first (the buffer grows with the data), then the values */
+    int rc = gf_i_inflate_buf(&r->zs, &r->body, raw, p + 8, len - 8);
+    double *v = rc ? NULL : malloc(raw + 1);
+    if (!rc && !v) rc = GF_ENOMEM;
     if (!rc) {
-        gf_i_unshuffle(r->body.data, stage, (size_t)cnt * 2, 8);
-        for (size_t i = 0; i < (size_t)cnt * 2; i++) {
-            uint64_t u = gf_i_get64(r->body.data + 8 * i);
+        unsigned char *b = (unsigned char *)v;
+        gf_i_unshuffle(b, r->body.data, (size_t)cnt * 2, 8);
+        for (size_t i = 0; i < (size_t)cnt * 2; i++) { /* little-endian bytes to doubles, in place */
+            uint64_t u = gf_i_get64(b + 8 * i);
             memcpy(&v[i], &u, 8);
         }
     }
-    free(stage);
     if (rc) {
         free(v);
+        if (rc == GF_ENOMEM) {
+            char what[96];
+            snprintf(what, sizeof what, "%u scatterers need", cnt);
+            return nomem(r, what, 2.0 * (double)raw);
+        }
         return set_err(r, rc, "substrate", NULL);
     }
     *xy = v;
@@ -374,11 +430,12 @@ void gf_reader_close(gf_reader *r)
     gf_i_buf_free(&r->payload);
     gf_i_buf_free(&r->body);
     gf_i_buf_free(&r->ckpt);
+    gf_i_buf_free(&r->entries);
+    gf_i_buf_free(&r->index_payload);
     gf_i_zs_end(&r->zs);
     for (int k = 0; k < GF_NFIELDS; k++) {
         free(r->data[k]);
-        free(r->q[0][k]);
-        free(r->q[1][k]);
+        free(r->chain[k]);
     }
     free(r->index);
     free(r);
@@ -387,9 +444,25 @@ void gf_reader_close(gf_reader *r)
 void gf_reader_want(gf_reader *r, unsigned fields)
 {
     fields &= GF_ALL_FIELDS;
-    for (int k = 0; k < GF_NFIELDS; k++)
-        if (!(fields & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
+    /* a chain goes on only where its integers were decoded: a field not
+     * decoded (nor followed, GF_CHECK_BLOCKS) loses it, and one decoded
+     * anew starts at its next key block */
+    for (int k = 0; k < GF_NFIELDS; k++) {
+        unsigned bit = GF_FIELD_BIT(k);
+        if ((!(fields & bit) && !(r->check & GF_CHECK_BLOCKS)) || ((fields & bit) && !(r->want & bit)))
+            r->has_prev[k] = 0;
+    }
     r->want = fields;
+}
+
+void gf_reader_check(gf_reader *r, unsigned checks)
+{
+    if (checks & GF_CHECK_VALUES) checks |= GF_CHECK_BLOCKS;
+    /* chains of fields not decoded were not followed until now */
+    if ((checks & GF_CHECK_BLOCKS) && !(r->check & GF_CHECK_BLOCKS))
+        for (int k = 0; k < GF_NFIELDS; k++)
+            if (!(r->want & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
+    r->check = checks & (GF_CHECK_BLOCKS | GF_CHECK_VALUES | GF_CHECK_INDEX);
 }
 
 const gf_scene *gf_reader_scene(const gf_reader *r) { return r->scene; }
@@ -429,6 +502,33 @@ static int skip_frame(gf_reader *r, double time)
     return GF_SKIP;
 }
 
+/* A block's values decoded into the field's arrays, taken at the field's
+ * first block, once its data have inflated (the grain count is then backed by
+ * bytes that exist), and named by what they need when they cannot be had. */
+static int decode_block(gf_reader *r, unsigned field, unsigned enc, unsigned width, int delta, double quantum,
+                        uint32_t n)
+{
+    size_t m = (size_t)n * 3;
+    char what[128];
+    if (!r->data[field]) {
+        r->data[field] = malloc(m * sizeof(double) + 1);
+        if (!r->data[field]) {
+            snprintf(what, sizeof what, "%u grains' %s need", n, field_values[field]);
+            return nomem(r, what, (double)m * sizeof(double));
+        }
+    }
+    if (enc == GF_ENC_QUANT && !r->chain[field]) {
+        r->chain[field] = malloc(m * sizeof(int64_t) + 1);
+        if (!r->chain[field]) {
+            snprintf(what, sizeof what, "the delta chain of %u grains' %s needs", n, field_values[field]);
+            return nomem(r, what, (double)m * sizeof(int64_t));
+        }
+    }
+    int rc = gf_i_decode((int)enc, quantum, width, delta, r->body.data, r->body.len, n,
+                         enc == GF_ENC_QUANT ? r->chain[field] : NULL, r->data[field]);
+    return rc ? set_err(r, GF_EFORMAT, "block values", NULL) : GF_OK;
+}
+
 /* Decode the frame in r->payload into r->data; fill f. */
 static int parse_frame(gf_reader *r, gf_frame *f)
 {
@@ -449,6 +549,8 @@ static int parse_frame(gf_reader *r, gf_frame *f)
     }
     if (r->file_frames == 0 && r->prev_file_has_time && !(time > r->prev_file_last_time))
         return set_err(r, GF_ESEQUENCE, "its first frame is not later than the previous file's last", NULL);
+    if (r->have_time && r->file_frames > 0 && time == r->last_time && step == r->last_step)
+        return set_err(r, GF_EFORMAT, "a duplicate frame: the time and step of the frame before it", NULL);
     size_t at = GF_FRAME_PREFIX_LEN;
     unsigned seen = 0;
     size_t m = (size_t)n * 3;
@@ -474,46 +576,56 @@ static int parse_frame(gf_reader *r, gf_frame *f)
         r->stats.raw_bytes[field] += m * 8;
         r->stats.encoding[field] = (int)enc;
         r->stats.quantum[field] = quantum;
-        if (r->want & GF_FIELD_BIT(field)) {
+        int wanted = (r->want & GF_FIELD_BIT(field)) != 0;
+        if (wanted || (r->check & GF_CHECK_BLOCKS)) {
             if (delta && (!r->has_prev[field] || r->prev_quantum[field] != quantum)) {
                 if (r->gap) return skip_frame(r, time);
                 return set_err(r, GF_EFORMAT, "delta-coded block without the frame it refers to", NULL);
             }
-            if (gf_i_buf_reserve(&r->body, raw)) return set_err(r, GF_ENOMEM, NULL, NULL);
-            /* allocate the field arrays at the first frame: n is now trusted
-             * (the block sizes matched it and the data inflated) */
-            int rc = gf_i_inflate(&r->zs, r->body.data, raw, p + at, comp);
+            int rc = gf_i_inflate_buf(&r->zs, &r->body, raw, p + at, comp);
+            if (rc == GF_ENOMEM) {
+                char what[128];
+                snprintf(what, sizeof what, "inflating a block of %u grains' %s needs", n, field_values[field]);
+                return nomem(r, what, (double)raw);
+            }
             if (rc) return set_err(r, rc, "block data do not inflate", NULL);
-            if (!r->data[field]) {
-                r->data[field] = malloc(m * sizeof(double) + 1);
-                if (!r->data[field]) return set_err(r, GF_ENOMEM, NULL, NULL);
+            if ((enc == GF_ENC_QUANT && !gf_i_quantum_ok(quantum)) || (enc != GF_ENC_QUANT && delta))
+                return set_err(r, GF_EFORMAT, "block values", NULL);
+            size_t bad;
+            if ((r->check & GF_CHECK_VALUES) && !gf_i_finite((int)enc, r->body.data, n, &bad)) {
+                char d[160];
+                snprintf(d, sizeof d, "frame at t = %.9g s: grain %zu's %s %c is not a finite number", time, bad % n,
+                         field_value[field], "xyz"[bad / n]);
+                return set_err(r, GF_EFORMAT, "%s", d);
             }
-            for (int s = 0; s < 2; s++)
-                    if (!r->q[s][field] && !(r->q[s][field] = malloc(m * sizeof(int64_t) + 1)))
-                        return set_err(r, GF_ENOMEM, NULL, NULL);
-            rc = gf_i_decode((int)enc, quantum, width, delta, r->body.data, raw, n,
-                             delta ? r->q[0][field] : NULL, r->q[1][field], r->data[field]);
-            if (rc) return set_err(r, GF_EFORMAT, "block values", NULL);
-            if (enc == GF_ENC_QUANT) {
-                int64_t *t = r->q[0][field];
-                r->q[0][field] = r->q[1][field];
-                r->q[1][field] = t;
-                r->has_prev[field] = 1;
-                r->prev_quantum[field] = quantum;
-            } else {
-                r->has_prev[field] = 0;
+            if (wanted) {
+                rc = decode_block(r, field, enc, width, delta, quantum, n);
+                if (rc) return rc;
+                f->fields |= GF_FIELD_BIT(field);
             }
-            f->fields |= GF_FIELD_BIT(field);
+            r->has_prev[field] = enc == GF_ENC_QUANT;
+            r->prev_quantum[field] = quantum;
         }
         at += comp;
     }
     if (at != len) return set_err(r, GF_EFORMAT, "trailing bytes in a frame record", NULL);
     for (int k = 0; k < GF_NFIELDS; k++)
         if (!(seen & GF_FIELD_BIT(k))) r->has_prev[k] = 0;
+    if ((r->check & GF_CHECK_INDEX) && r->crc_valid) {
+        /* the index entry this frame must have (gframe(5), INDX) */
+        unsigned char e[GF_INDEX_ENTRY_LEN];
+        gf_i_put64(e, r->rec_offset);
+        memcpy(e + 8, p, 16); /* time and step, as stored */
+        gf_i_put32(e + 24, gf_i_get16(p + 22) & GF_FRAME_KEY);
+        gf_i_put32(e + 28, (uint32_t)r->rec_record);
+        if (gf_i_buf_append(&r->entries, e, sizeof e))
+            return nomem(r, "checking the index needs", (double)r->entries.len + sizeof e);
+    }
     r->n = n;
     r->have_n = 1;
     if (r->file_frames == 0) r->file_first_time = time;
     r->last_time = time;
+    r->last_step = step;
     r->have_time = 1;
     r->file_frames++;
     r->stats.frames++;
@@ -524,18 +636,63 @@ static int parse_frame(gf_reader *r, gf_frame *f)
     return GF_OK;
 }
 
+/* GF_CHECK_INDEX, at the end record: the index record's payload (kept in
+ * r->index_payload) lists exactly the frames read (r->entries).  Errors name
+ * the index record. */
+static int check_index_record(gf_reader *r)
+{
+    const unsigned char *p = r->index_payload.data;
+    size_t len = r->index_payload.len;
+    r->rec_offset = r->index_offset;
+    r->rec_record = r->index_record;
+    if (len < 16) return set_err(r, GF_EFORMAT, "index record too short", NULL);
+    uint64_t cnt = gf_i_get64(p), raw = gf_i_get64(p + 8);
+    char d[160];
+    if (cnt != r->file_frames) {
+        snprintf(d, sizeof d, "the index lists %llu frames, the stream holds %llu", (unsigned long long)cnt,
+                 (unsigned long long)r->file_frames);
+        return set_err(r, GF_EFORMAT, "%s", d);
+    }
+    if (raw != cnt * GF_INDEX_ENTRY_LEN || raw > (uint64_t)(len - 16) * GF_MAX_INFLATE_RATIO + 64)
+        return set_err(r, GF_EFORMAT, "index entries' length", NULL);
+    int rc = gf_i_inflate_buf(&r->zs, &r->body, (size_t)raw, p + 16, len - 16);
+    if (rc == GF_ENOMEM) return nomem(r, "checking the index needs", (double)raw);
+    if (rc) return set_err(r, rc, "index entries do not inflate", NULL);
+    for (uint64_t i = 0; i < cnt; i++) {
+        const unsigned char *got = r->body.data + i * GF_INDEX_ENTRY_LEN, *want = r->entries.data + i * GF_INDEX_ENTRY_LEN;
+        if (memcmp(got, want, GF_INDEX_ENTRY_LEN)) {
+            snprintf(d, sizeof d,
+                     "index entry %llu names byte %llu, t = %.9g s; frame %llu of the stream is at byte %llu, t = %.9g s",
+                     (unsigned long long)i, (unsigned long long)gf_i_get64(got), gf_i_getf64(got + 8),
+                     (unsigned long long)i, (unsigned long long)gf_i_get64(want), gf_i_getf64(want + 8));
+            return set_err(r, GF_EFORMAT, "%s", d);
+        }
+    }
+    return GF_OK;
+}
+
 static int parse_end(gf_reader *r)
 {
     if (r->payload.len != GF_END_PAYLOAD_LEN) return set_err(r, GF_EFORMAT, "end record size", NULL);
     const unsigned char *e = r->payload.data;
     uint64_t records = gf_i_get64(e), frames = gf_i_get64(e + 8), ckpts = gf_i_get64(e + 16);
-    uint64_t bytes = gf_i_get64(e + 32);
+    uint64_t ioff = gf_i_get64(e + 24), bytes = gf_i_get64(e + 32);
     uint32_t crc = gf_i_get32(e + 40);
     r->stats.end_frames = frames;
     /* our record counter already counts the end record itself */
     if (r->crc_valid && (records != r->record - 1 || frames != r->file_frames ||
                          ckpts != r->file_checkpoints || bytes != r->rec_offset))
         return set_err(r, GF_EFORMAT, "end record counts do not match the stream", NULL);
+    if (r->crc_valid && ioff != (r->index_seen ? r->index_offset : 0)) {
+        char d[160];
+        if (r->index_seen)
+            snprintf(d, sizeof d, "the end record puts the index at byte %llu, it is at byte %llu",
+                     (unsigned long long)ioff, (unsigned long long)r->index_offset);
+        else
+            snprintf(d, sizeof d, "the end record puts an index at byte %llu, the stream has none",
+                     (unsigned long long)ioff);
+        return set_err(r, GF_EFORMAT, "%s", d);
+    }
     (void)crc; /* compared by next_record, which knows the CRC before this record */
     r->file_ended = 1;
     r->stats.has_end = 1;
@@ -570,9 +727,23 @@ static int next_record(gf_reader *r, uint32_t *type, int follow_files)
         }
         if (rc) return rc;
         r->stats.records++;
+        /* gframe(5): frames and checkpoints, then at most one index, then the end */
+        if (r->index_seen && (*type == GF_REC_FRAME || *type == GF_REC_CHECKPOINT || *type == GF_REC_INDEX))
+            return set_err(r, GF_EFORMAT,
+                           *type == GF_REC_FRAME        ? "a frame record after the index record"
+                           : *type == GF_REC_CHECKPOINT ? "a checkpoint record after the index record"
+                                                        : "a second index record", NULL);
         switch (*type) {
         case GF_REC_FRAME:
+            return GF_OK;
         case GF_REC_INDEX:
+            r->index_seen = 1;
+            r->index_offset = r->rec_offset;
+            r->index_record = r->rec_record;
+            r->index_payload.len = 0;
+            if ((r->check & GF_CHECK_INDEX) && r->crc_valid &&
+                gf_i_buf_append(&r->index_payload, r->payload.data, r->payload.len))
+                return nomem(r, "checking the index needs", (double)r->payload.len);
             return GF_OK;
         case GF_REC_CHECKPOINT:
             r->file_checkpoints++;
@@ -586,6 +757,11 @@ static int next_record(gf_reader *r, uint32_t *type, int follow_files)
         case GF_REC_END: {
             rc = parse_end(r);
             if (rc) return rc;
+            if ((r->check & GF_CHECK_INDEX) && r->crc_valid && r->index_seen) {
+                uint64_t ro = r->rec_offset, rr = r->rec_record;
+                if ((rc = check_index_record(r))) return rc;
+                r->rec_offset = ro, r->rec_record = rr;
+            }
             if (crc_ok_before && r->crc_valid) {
                 uint32_t declared = gf_i_get32(r->payload.data + 40);
                 if (declared != stream_crc_before)
@@ -757,6 +933,7 @@ int gf_reader_resync(gf_reader *r, uint64_t *from, uint64_t *to)
     r->held = 0;
     r->pending = 0;
     r->crc_valid = 0; /* bytes were skipped: the end record's checksum cannot be checked */
+    r->index_seen = 0; /* nor the records' order across the damage */
     r->gap = 1;
     for (int k = 0; k < GF_NFIELDS; k++) r->has_prev[k] = 0;
     r->stats.resyncs++;
@@ -773,6 +950,31 @@ int gf_reader_resync(gf_reader *r, uint64_t *from, uint64_t *to)
 }
 
 /* ---- Seeking ------------------------------------------------------------ */
+
+/* The least length of a frame record: header and prefix. */
+#define FRAME_RECORD_MIN (GF_RECHDR_LEN + GF_FRAME_PREFIX_LEN)
+
+/* Are these entries, read from a file, what an index is (gframe(5), INDX)?
+ * Offsets rising by at least a frame record at a time, within the records
+ * before the index at ioff; record numbers rising from 1; times finite and
+ * never falling, no entry repeating the one before it; flags only the key
+ * bit.  In memory, O(entries): the records are checked where a seek relies
+ * on them. */
+static int index_plausible(const index_entry *ix, uint64_t cnt, uint64_t ioff)
+{
+    for (uint64_t i = 0; i < cnt; i++) {
+        const index_entry *e = &ix[i];
+        if (e->offset < GF_HEADER_LEN + GF_RECHDR_LEN || e->offset > ioff - FRAME_RECORD_MIN || e->record == 0 ||
+            !isfinite(e->time) || (e->flags & ~GF_FRAME_KEY))
+            return 0;
+        if (i == 0) continue;
+        const index_entry *d = &ix[i - 1];
+        if (e->offset < d->offset + FRAME_RECORD_MIN || e->record <= d->record || e->time < d->time ||
+            (e->time == d->time && e->step == d->step))
+            return 0;
+    }
+    return 1;
+}
 
 static int load_index_from_end(gf_reader *r, off_t size)
 {
@@ -793,6 +995,9 @@ static int load_index_from_end(gf_reader *r, off_t size)
     if (fseeko(r->fp, (off_t)ioff, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return GF_EFORMAT;
     if (gf_i_rechdr_get(h, &type, &len, &crc) || type != GF_REC_INDEX || len < 16 || ioff + GF_RECHDR_LEN + len != before)
         return GF_EFORMAT;
+    /* every entry names a frame record before the index: no more entries
+     * than such records fit there, whatever the count claims */
+    if (frames > (ioff - GF_HEADER_LEN) / FRAME_RECORD_MIN) return GF_EFORMAT;
     unsigned char *pl = malloc(len);
     if (!pl) return GF_ENOMEM;
     int rc = GF_EFORMAT;
@@ -810,11 +1015,15 @@ static int load_index_from_end(gf_reader *r, off_t size)
                     ix[i].flags = gf_i_get32(q + 24);
                     ix[i].record = gf_i_get32(q + 28);
                 }
-                free(r->index);
-                r->index = ix;
-                r->nindex = cnt;
-                ix = NULL;
-                rc = GF_OK;
+                if (index_plausible(ix, cnt, ioff)) {
+                    free(r->index);
+                    r->index = ix;
+                    r->nindex = cnt;
+                    ix = NULL;
+                    rc = GF_OK;
+                }
+            } else if (!ent || !ix) {
+                rc = GF_ENOMEM;
             }
             free(ent);
             free(ix);
@@ -824,7 +1033,7 @@ static int load_index_from_end(gf_reader *r, off_t size)
     return rc;
 }
 
-/* Does entry e point at a frame record with that time? */
+/* Does entry e point at a frame record with that time, step and key flag? */
 static int entry_valid(gf_reader *r, const index_entry *e)
 {
     unsigned char h[GF_RECHDR_LEN + GF_FRAME_PREFIX_LEN];
@@ -833,7 +1042,28 @@ static int entry_valid(gf_reader *r, const index_entry *e)
     if (fseeko(r->fp, (off_t)e->offset, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return 0;
     if (gf_i_rechdr_get(h, &type, &len, &crc) || type != GF_REC_FRAME) return 0;
     const unsigned char *p = h + GF_RECHDR_LEN;
-    return gf_i_getf64(p) == e->time && (gf_i_get16(p + 22) & GF_FRAME_KEY) == (e->flags & GF_FRAME_KEY);
+    return gf_i_getf64(p) == e->time && gf_i_get64(p + 8) == e->step &&
+           (gf_i_get16(p + 22) & GF_FRAME_KEY) == (e->flags & GF_FRAME_KEY);
+}
+
+/* Are entries a and a + 1 consecutive frames: from a's record to b's, only
+ * records that are not frames (checkpoints), the record numbers agreeing? */
+static int span_valid(gf_reader *r, size_t a)
+{
+    const index_entry *e = &r->index[a], *next = &r->index[a + 1];
+    uint64_t off = e->offset, rec = e->record;
+    for (int first = 1; off < next->offset; first = 0) {
+        unsigned char h[GF_RECHDR_LEN];
+        uint32_t type, crc;
+        uint64_t len;
+        if (fseeko(r->fp, (off_t)off, SEEK_SET) || fread(h, 1, sizeof h, r->fp) != sizeof h) return 0;
+        if (gf_i_rechdr_get(h, &type, &len, &crc) || type == GF_REC_END || type == GF_REC_INDEX ||
+            (type == GF_REC_FRAME) != first)
+            return 0;
+        off += GF_RECHDR_LEN + len;
+        rec++;
+    }
+    return off == next->offset && rec == next->record;
 }
 
 /* Walk record headers from the first record after the header; frames become
@@ -949,9 +1179,14 @@ int gf_reader_seek_time(gf_reader *r, double t)
         size_t k = i;
         while (k > 0 && !(r->index[k].flags & GF_FRAME_KEY)) k--;
         if (!r->index_trusted) {
-            /* an index read from the file may be stale: check the two
-             * entries we rely on, rebuild from the records if either lies */
-            int good = entry_valid(r, &r->index[k]) && entry_valid(r, &r->index[i]);
+            /* an index read from the file may be stale or lie: check the
+             * entries we rely on, rebuild from the records if one does.
+             * Frame i must be what it says, and so must the key frame k we
+             * start from; the frames from k to i are checked as they are
+             * read; when i is that key frame, the frame before it must be
+             * what it says too, and right before it. */
+            int good = entry_valid(r, &r->index[k]) && entry_valid(r, &r->index[i]) &&
+                       (k < i || i == 0 || (entry_valid(r, &r->index[i - 1]) && span_valid(r, i - 1)));
             if (fseeko(r->fp, (off_t)r->offset, SEEK_SET)) return set_err(r, GF_ESYS, NULL, NULL);
             if (!good) {
                 rc = rebuild_index(r);
@@ -971,13 +1206,28 @@ int gf_reader_seek_time(gf_reader *r, double t)
             r->crc_valid = 0;
             r->file_frames = k; /* frames before this one in the file */
             r->have_time = 0;
+            r->index_seen = 0;
             for (int f2 = 0; f2 < GF_NFIELDS; f2++) r->has_prev[f2] = 0;
         }
         gf_frame f;
+        size_t file = r->cur;
+        int lied = 0;
         for (;;) {
+            uint64_t j = r->file_frames; /* the entry of the frame read next */
             rc = gf_reader_next_frame(r, &f);
             if (rc) return rc;
+            if (!r->index_trusted && r->cur == file &&
+                (j >= r->nindex || r->rec_offset != r->index[j].offset || f.time != r->index[j].time)) {
+                lied = 1; /* the index does not list the frames read through */
+                break;
+            }
             if (f.time >= t - slack) break;
+        }
+        if (lied) {
+            rc = rebuild_index(r);
+            if (fseeko(r->fp, (off_t)r->offset, SEEK_SET)) return set_err(r, GF_ESYS, NULL, NULL);
+            if (rc) return set_err(r, rc, "building the frame index", NULL);
+            continue;
         }
         r->pending = 1;
         r->pending_frame = f;

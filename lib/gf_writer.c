@@ -28,6 +28,7 @@ struct gf_writer {
     uint32_t n;           /* particle count, from the first frame */
     int have_n;
     double last_time;
+    uint64_t last_step;
     int64_t *q[2][GF_NFIELDS]; /* quantised values of the previous frame / this one */
     int has_prev[GF_NFIELDS];
     double prev_quantum[GF_NFIELDS];
@@ -107,8 +108,7 @@ static int check_opts(const gf_write_opts *o)
 {
     for (int f = 0; f < GF_NFIELDS; f++) {
         if (o->encoding[f] < 0 || o->encoding[f] >= GF_NENCODINGS) return GF_EINVAL;
-        if (o->encoding[f] == GF_ENC_QUANT && (!(o->quantum[f] > 0) || !isfinite(o->quantum[f])))
-            return GF_EINVAL;
+        if (o->encoding[f] == GF_ENC_QUANT && !gf_i_quantum_ok(o->quantum[f])) return GF_EINVAL;
     }
     if (o->key_interval < 1 || o->level < 1 || o->level > 9) return GF_EINVAL;
     return GF_OK;
@@ -140,6 +140,7 @@ int gf_writer_open(gf_writer **wp, int fd, const char *name, const gf_scene *sce
     size_t tlen = 0;
     char *text = rc ? NULL : gf_scene_to_text(scene, &tlen);
     if (!rc && !text) rc = GF_ENOMEM;
+    if (!rc && tlen > GF_MAX_SCENE_TEXT) rc = GF_ELIMIT; /* readers would refuse it */
     if (!rc) {
         unsigned char pre[8];
         gf_i_put64(pre, tlen);
@@ -200,12 +201,14 @@ static int absorb_frame(gf_writer *w, const unsigned char *p, size_t len)
             for (int s = 0; s < 2 && !rc; s++)
                 if (!w->q[s][field] && !(w->q[s][field] = malloc(m * sizeof(int64_t) + 1))) rc = GF_ENOMEM;
             if (!rc && delta && !w->has_prev[field]) rc = GF_EFORMAT;
-            if (!rc) rc = gf_i_buf_reserve(&w->body, raw);
-            if (!rc) rc = gf_i_inflate(&w->zs, w->body.data, raw, p + at, comp);
-            if (!rc)
-                rc = gf_i_decode((int)enc, quantum, width, delta, w->body.data, raw, n,
-                                 delta ? w->q[0][field] : NULL, w->q[1][field], v);
-            if (!rc) delta_advance(w, (int)field, quantum);
+            if (!rc) rc = gf_i_inflate_buf(&w->zs, &w->body, raw, p + at, comp);
+            /* q[0] is the previous frame's integers, delta coding's reference:
+             * decoded in place */
+            if (!rc) rc = gf_i_decode((int)enc, quantum, width, delta, w->body.data, raw, n, w->q[0][field], v);
+            if (!rc) {
+                w->has_prev[field] = 1;
+                w->prev_quantum[field] = quantum;
+            }
         } else {
             w->has_prev[field] = 0;
         }
@@ -284,6 +287,7 @@ int gf_writer_resume(gf_writer **wp, int fd, const char *name, const gf_write_op
             rc = gf_i_buf_append(&w->index, e, sizeof e);
             w->frames++;
             w->last_time = gf_i_getf64(p);
+            w->last_step = gf_i_get64(p + 8);
             w->n = gf_i_get32(p + 16);
             w->have_n = 1;
         } else if (type == GF_REC_CHECKPOINT) {
@@ -361,6 +365,7 @@ int gf_writer_put_frame(gf_writer *w, const gf_frame *f)
     if (!isfinite(f->time)) return GF_EINVAL;
     if (w->have_n && f->n != w->n) return GF_EINVAL;
     if (w->frames && f->time < w->last_time) return GF_EINVAL;
+    if (w->frames && f->time == w->last_time && f->step == w->last_step) return GF_EINVAL; /* a duplicate */
     for (int k = 0; k < GF_NFIELDS; k++)
         if ((f->fields & GF_FIELD_BIT(k)) && !f->data[k]) return GF_EINVAL;
     if (!w->have_n) {
@@ -447,6 +452,7 @@ int gf_writer_put_frame(gf_writer *w, const gf_frame *f)
     }
     w->frames++;
     w->last_time = f->time;
+    w->last_step = f->step;
     w->since_key = key ? 1 : w->since_key + 1;
     w->force_key = 0;
     return GF_OK;
@@ -519,6 +525,7 @@ int gf_writer_put_raw(gf_writer *w, uint32_t type, const void *payload, uint64_t
         if (!rc) {
             w->frames++;
             w->last_time = gf_i_getf64(p);
+            w->last_step = gf_i_get64(p + 8);
             /* our own next frame must not delta against frames we did not encode */
             w->force_key = 1;
         }

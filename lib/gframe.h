@@ -32,6 +32,7 @@
 #define GF_MAX_PARTICLES (1u << 26)        /* 67 million grains */
 #define GF_MAX_RECORD ((uint64_t)1 << 32)  /* 4 GiB, a sanity bound */
 #define GF_MAX_SUBSTRATE (1u << 26)
+#define GF_MAX_SCENE_TEXT (1u << 24)       /* 16 MiB of scene text (gframe(5)) */
 
 /* Return codes. */
 enum {
@@ -174,7 +175,8 @@ typedef struct gf_writer gf_writer;
 
 /* Start a stream on fd (not closed by the writer; the caller owns it).  name is
  * used in no message by the library, but kept for gf_writer_name().  Writes the
- * header and the scene record.  GF_OK, or an error with *w set to NULL. */
+ * header and the scene record.  GF_OK, or an error with *w set to NULL
+ * (GF_ELIMIT for a scene whose text is longer than GF_MAX_SCENE_TEXT). */
 int gf_writer_open(gf_writer **w, int fd, const char *name, const gf_scene *scene,
                    const gf_write_opts *opts);
 /* Continue a stream file left by an earlier writer with the same options
@@ -190,7 +192,11 @@ int gf_writer_resume(gf_writer **w, int fd, const char *name, const gf_write_opt
  * losslessly.  At most one, before the first frame. */
 int gf_writer_put_substrate(gf_writer *w, uint32_t n, const double *xy);
 /* Frame record with the fields f->fields (others are not stored).  Particle
- * count must match the first frame's.  Time must not decrease. */
+ * count must match the first frame's.  Time must not decrease, and a frame
+ * must not repeat the previous one's time and step (a duplicate): GF_EINVAL.
+ * GF_ERANGE, the stream unchanged, for a value the field's encoding cannot
+ * hold: one that is not finite (gframe(5): values are finite numbers), beyond
+ * the float range for f32, too large for the quantum for quant. */
 int gf_writer_put_frame(gf_writer *w, const gf_frame *f);
 
 /* A checkpoint: a time, a step, and named binary items the program defines. */
@@ -240,8 +246,27 @@ int gf_reader_open_fd(gf_reader **r, int fd, const char *name);
 /* Free; closes descriptors the reader opened. */
 void gf_reader_close(gf_reader *r);
 
-/* Fields to decode; others are skipped without inflating.  Default: all. */
+/* Fields to decode; others are skipped without inflating.  Default: all.
+ * Memory: a reader decoding a field of N grains holds 24 N bytes of its
+ * values, 24 N more for the delta chain of a quant field, and one block's
+ * inflated bytes, taken when the first frame's blocks have inflated (never
+ * on a declared count alone); when it cannot get them it fails GF_ENOMEM,
+ * gf_reader_detail saying what needed how much. */
 void gf_reader_want(gf_reader *r, unsigned fields);
+/* What to check beyond what reading needs (gframe verify, recover), a mask:
+ *  GF_CHECK_BLOCKS every block of every field is inflated and its length
+ *                  checked, and each quant field's delta chain followed,
+ *                  whether the field is decoded (gf_reader_want) or not;
+ *  GF_CHECK_VALUES also, f64 and f32 blocks hold finite values only
+ *                  (gframe(5)): GF_EFORMAT naming the grain otherwise;
+ *  GF_CHECK_INDEX  the index record lists exactly the frames read (offset,
+ *                  time, step, key flag, record number): GF_EFORMAT otherwise.
+ * Memory: one block's inflated bytes, and 32 bytes per frame for
+ * GF_CHECK_INDEX; nothing is decoded for fields not wanted.  Default 0. */
+#define GF_CHECK_BLOCKS 1u
+#define GF_CHECK_VALUES 2u
+#define GF_CHECK_INDEX 4u
+void gf_reader_check(gf_reader *r, unsigned checks);
 /* The scene of the trajectory (of its first file).  Never NULL after a
  * successful open. */
 const gf_scene *gf_reader_scene(const gf_reader *r);
@@ -256,7 +281,8 @@ void gf_reader_version(const gf_reader *r, unsigned *major, unsigned *minor);
 int gf_reader_next_frame(gf_reader *r, gf_frame *f);
 /* Jump to the first frame with time >= t (minus a relative 1e-9 slack): on a
  * seekable file by the index (read at the end, or rebuilt by scanning record
- * headers when missing or stale), on a pipe by reading forward.  Frames are
+ * headers when missing, stale or not what it claims: gframe(5), INDX),
+ * on a pipe by reading forward.  Frames are
  * still decoded exactly (delta frames from their key frame).  Then
  * gf_reader_next_frame returns that frame. */
 int gf_reader_seek_time(gf_reader *r, double t);

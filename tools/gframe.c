@@ -212,6 +212,13 @@ static int run_verify(gt_opts *o, int argc, char **argv)
     int rc = gf_reader_open(&r, paths, np);
     uint64_t frames = 0;
     gf_frame f;
+    if (!rc) {
+        /* every block inflated and checked, its values finite, the index
+         * what the frames are; nothing decoded, so memory stays that of one
+         * block whatever the grain count (gframe(5), MEMORY) */
+        gf_reader_want(r, 0);
+        gf_reader_check(r, GF_CHECK_BLOCKS | GF_CHECK_VALUES | GF_CHECK_INDEX);
+    }
     while (!rc && (rc = gf_reader_next_frame(r, &f)) == GF_OK) frames++;
     if (rc != GF_END) {
         if (!quiet) {
@@ -288,6 +295,13 @@ static int run_cat(gt_opts *o, int argc, char **argv)
     for (; rc == GF_OK; rc = gt_window_next(r, &win, &f)) {
         f.fields &= fields;
         rc = gf_writer_put_frame(w, &f);
+        if (rc == GF_ERANGE) {
+            /* a value the output's encoding cannot hold: say which */
+            gf_writer_abandon(w);
+            gt_output_abort(&out);
+            gt_frame_finite(r, &f, f.fields);
+            gt_die_frame(r, &f, ": a value too large for the quant encoding's quantum (try --encoding f64)");
+        }
         if (rc) writer_failed(w, &out, rc);
     }
     if (rc != GF_END) {
@@ -367,6 +381,9 @@ static int run_dump(gt_opts *o, int argc, char **argv)
             if (all) print_columns(fp, fields);
             checked = 1;
         }
+        /* a later frame may lack a field the first had (gframe(5)): the
+         * columns cannot be filled */
+        gt_frame_need(r, &f, fields);
         uint32_t lo = only >= 0 ? (uint32_t)only : 0, hi = only >= 0 ? (uint32_t)only + 1 : f.n;
         for (uint32_t i = lo; i < hi; i++) {
             fprintf(fp, "%.17g %u", f.time, i);
@@ -806,7 +823,7 @@ static int run_xyz(gt_opts *o, int argc, char **argv)
     int rc;
     while ((rc = gt_window_next(r, &win, &f)) == GF_OK) {
         int hv = (f.fields & GF_FIELD_BIT(GF_VEL)) != 0;
-        if (!(f.fields & GF_FIELD_BIT(GF_POS))) gt_die("the stream has no positions");
+        gt_frame_use(r, &f, GF_FIELD_BIT(GF_POS) | (hv ? GF_FIELD_BIT(GF_VEL) : 0));
         fprintf(fp, "%u\n", f.n + ns);
         if (L > 0) fprintf(fp, "Lattice=\"%.9g 0 0 0 %.9g 0 0 0 %.9g\" pbc=\"T T F\" ", L, L, h);
         fprintf(fp, "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 Time=%.17g\n", f.time);
@@ -883,6 +900,12 @@ static void report_lost(const char *name, const kept_frame *before, const kept_f
         gt_warn("%s: frames lost: all of them", name);
 }
 
+/* The errors gf_reader_resync skips: damage in the bytes, not a failure to read them. */
+static int damage(int rc)
+{
+    return rc == GF_ECRC || rc == GF_ETRUNC || rc == GF_EFORMAT || rc == GF_ELIMIT || rc == GF_EZLIB;
+}
+
 static int run_recover(gt_opts *o, int argc, char **argv)
 {
     if (o->nargs != 1) gt_usage("recover reads exactly one stream file");
@@ -895,6 +918,11 @@ static int run_recover(gt_opts *o, int argc, char **argv)
         gt_warn_reader(r, rc);
         gt_die("%s: nothing to recover: the damage is in the stream's header, scene or substrate", name);
     }
+    /* records are copied as they are: every block is inflated and its delta
+     * chain followed, to know the frames that cannot be decoded after a
+     * loss, but no value is decoded */
+    gf_reader_want(r, 0);
+    gf_reader_check(r, GF_CHECK_BLOCKS);
     gf_write_opts wo;
     gf_write_opts_default(&wo);
     gt_output out;
@@ -932,14 +960,22 @@ static int run_recover(gt_opts *o, int argc, char **argv)
             continue;
         }
         if (rc == GF_END) break;
+        /* a failure to read (memory, the system) is no damage to skip:
+         * nothing is left behind as if it were the good part */
+        if (!damage(rc)) {
+            gf_writer_abandon(w);
+            gt_output_abort(&out);
+            gt_die_reader(r, rc);
+        }
         /* damage: say where, skip to the next intact record */
         damaged = 1;
         gt_warn_reader(r, rc);
         uint64_t from = 0, to = 0;
         int src = gf_reader_resync(r, &from, &to);
         if (src != GF_OK && src != GF_END) {
-            gt_warn_reader(r, src);
-            break;
+            gf_writer_abandon(w);
+            gt_output_abort(&out);
+            gt_die_reader(r, src);
         }
         if (to > from)
             gt_warn("%s: lost bytes %llu to %llu (%llu bytes)%s", name, (unsigned long long)from,
