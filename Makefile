@@ -163,7 +163,7 @@ fuzz:
 	    build-fuzz/afl/bin/gframe build-fuzz/afl/bin/gransim && \
 	  AFL_SKIP_CPUFREQ=1 AFL_I_DONT_CARE_ABOUT_MISSING_CRASHES=1 AFL_NO_UI=1 \
 	    afl-fuzz -V $(FUZZ_TIME) -m none -t 3000 -i tests/fuzz/corpus-pack -o build-fuzz/afl-pack -- \
-	    build-fuzz/afl/bin/gframe pack -o /dev/null @@ && \
+	    build-fuzz/afl/bin/gframe pack --dt 1e-5 -o /dev/null @@ && \
 	  AFL_SKIP_CPUFREQ=1 AFL_I_DONT_CARE_ABOUT_MISSING_CRASHES=1 AFL_NO_UI=1 \
 	    afl-fuzz -V $(FUZZ_TIME) -m none -t 3000 -i tests/fuzz/corpus-scenefile -o build-fuzz/afl-scene -- \
 	    build-fuzz/afl/bin/gransim --n 1 --L 4 --transient 0 --time 0 --every 0.01 -q -o /dev/null --scene @@; \
